@@ -1,0 +1,1 @@
+# bench: see the module's issue; nothing built here yet.

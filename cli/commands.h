@@ -1,0 +1,13 @@
+// Each subcommand of `ento3d` lives in its own file and adds itself to the
+// application here. The cli holds no algorithm: it parses options, calls the
+// modules and prints their summaries.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ento3d::cli {
+
+void AddRigCommand(CLI::App& app);
+void AddInfoCommand(CLI::App& app);
+
+}  // namespace ento3d::cli

@@ -1,0 +1,1 @@
+# colmap_bridge: see the module's issue; nothing built here yet.

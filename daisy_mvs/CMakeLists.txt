@@ -1,0 +1,1 @@
+# daisy_mvs: see the module's issue; nothing built here yet.

@@ -1,0 +1,1 @@
+# mesh: see the module's issue; nothing built here yet.

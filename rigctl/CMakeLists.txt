@@ -1,0 +1,1 @@
+# rigctl: see the module's issue; nothing built here yet.

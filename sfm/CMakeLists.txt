@@ -1,0 +1,1 @@
+# sfm: see the module's issue; nothing built here yet.

@@ -1,0 +1,1 @@
+# stacking: see the module's issue; nothing built here yet.

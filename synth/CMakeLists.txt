@@ -1,0 +1,1 @@
+# synth: see the module's issue; nothing built here yet.

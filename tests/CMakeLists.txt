@@ -1,0 +1,1 @@
+# tests: see the module's issue; nothing built here yet.
