@@ -3,6 +3,8 @@ add_executable(ento3d
   main.cc
   info_command.cc
   rig_command.cc
+  synth_command.cc
+  eval_command.cc
 )
-target_link_libraries(ento3d PRIVATE ento3d_core CLI11::CLI11)
+target_link_libraries(ento3d PRIVATE ento3d_core ento3d_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ento3d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -9,5 +9,7 @@ namespace ento3d::cli {
 
 void AddRigCommand(CLI::App& app);
 void AddInfoCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
 
 }  // namespace ento3d::cli

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ento3d::cli::AddRigCommand(app);
   ento3d::cli::AddInfoCommand(app);
+  ento3d::cli::AddSynthCommand(app);
+  ento3d::cli::AddEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
