@@ -11,5 +11,9 @@ function(ento3d_add_test module name)
       ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}"
       ENTO3D_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test_tmp")
   add_test(NAME ${module}/${name} COMMAND ${target})
-  set_tests_properties(${module}/${name} PROPERTIES TIMEOUT 900)
+  # A binary in which any test skipped (e.g. ../shared/datasets absent) is
+  # reported as skipped, never as passed. Keep skipping tests in binaries of
+  # their own so this does not hide the others.
+  set_tests_properties(${module}/${name} PROPERTIES TIMEOUT 900
+      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()

@@ -62,11 +62,17 @@ void WriteFileAtomically(const fs::path& path, const std::string& contents) {
   });
 }
 
-std::string ReadFileToString(const fs::path& path) {
+void RequireRegularFile(const fs::path& path) {
   std::error_code ec;
   Require<FileError>(fs::exists(path, ec), path.string(), ": no such file");
   Require<FileError>(!fs::is_directory(path, ec), path.string(),
                      ": is a folder, expected a file");
+  Require<FileError>(fs::is_regular_file(path, ec), path.string(),
+                     ": is not a regular file");
+}
+
+std::string ReadFileToString(const fs::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   Require<FileError>(static_cast<bool>(in), path.string(),
                      ": cannot open for reading (", std::strerror(errno), ")");

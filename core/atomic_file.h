@@ -26,6 +26,10 @@ void WriteAtomically(
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::string& contents);
 
+// Throws FileError naming the path when it is missing or not a regular file
+// (a folder, a device), with the fix in the message.
+void RequireRegularFile(const std::filesystem::path& path);
+
 // Reads a whole file; throws FileError naming it when it cannot be read.
 std::string ReadFileToString(const std::filesystem::path& path);
 

@@ -341,8 +341,7 @@ void SkipElement(const PlyElement& e, BodyReader& body) {
 
 PlyData ReadPly(const fs::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  Require<FileError>(fs::exists(path, ec), file, ": no such file");
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   Require<FileError>(static_cast<bool>(in), file, ": cannot open for reading");
   const PlyHeader header = ParseHeader(in, file);
