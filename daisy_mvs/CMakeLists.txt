@@ -1,1 +1,20 @@
-# daisy_mvs: see the module's issue; nothing built here yet.
+# daisy_mvs: dense multi-view stereo with DAISY descriptors. Depends on core.
+add_library(ento3d_daisy_mvs
+  daisy_descriptor.cc
+  daisy_layers.cc
+  daisy_mvs.cc
+  daisy_options.cc
+  daisy_reference.cc
+  epipolar_matcher.cc
+  mvs_options.cc
+  mvs_view.cc
+  view_depth.cc
+)
+target_link_libraries(ento3d_daisy_mvs
+  PUBLIC ento3d_core opencv_imgproc
+  PRIVATE OpenMP::OpenMP_CXX)
+# The descriptor distance loops are the hot path: let the compiler vectorise.
+target_compile_options(ento3d_daisy_mvs PRIVATE $<$<CONFIG:Release>:-O3>)
+
+ento3d_add_test(daisy_mvs daisy_descriptor SOURCES daisy_descriptor_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)

@@ -1,0 +1,59 @@
+// DAISY multi-view stereo: per-view depth maps by descriptor matching along
+// epipolar lines, multi-view consistency, mask-based outlier removal and
+// fusion into one coloured cloud with normals.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "daisy_mvs/mvs_options.h"
+#include "daisy_mvs/mvs_view.h"
+#include "daisy_mvs/view_depth.h"
+
+namespace ento3d {
+
+struct DaisyMvsSummary {
+  int views = 0;
+  int views_with_depth = 0;
+  std::vector<std::string> warnings;  // one per skipped view, naming it
+  long matched_pixels = 0;            // reference pixels tried, all pairs
+  long accepted_pair_depths = 0;      // passed the ratio test
+  long descriptor_comparisons = 0;
+  long consistent_depths = 0;  // passed the consistency test
+  long fused_points = 0;
+  long removed_by_masks = 0;
+  double seconds_descriptors = 0;
+  double seconds_matching = 0;
+  double seconds_consistency = 0;
+  double seconds_fusion = 0;
+  double seconds_total = 0;
+  double peak_descriptor_gb = 0;
+  BoundingSphere sphere;
+
+  // A readable multi-line report.
+  std::string Report() const;
+};
+
+struct DaisyMvsResult {
+  std::vector<ViewDepth> depths;  // one per input view (empty when skipped)
+  PointCloud fused;               // world coordinates, colours, normals
+  DaisyMvsSummary summary;
+};
+
+// `sparse_points` (may be empty) bound the depth range when the options give
+// no bounding sphere. Throws OptionError for bad options; bad views (no
+// neighbours, empty mask, empty depth range) are skipped with a warning.
+DaisyMvsResult RunDaisyMvs(
+    const std::vector<MvsView>& views, const DaisyMvsOptions& options,
+    const std::vector<Eigen::Vector3d>& sparse_points = {});
+
+// Writes dense/depth/NAME.pfm, dense/confidence/NAME.pfm,
+// dense/normal/NAME.pfm, dense/depth_preview/NAME.png and dense/fused.ply
+// under `dense_dir`, atomically.
+void WriteDaisyMvsResult(const DaisyMvsResult& result,
+                         const std::vector<MvsView>& views,
+                         const std::filesystem::path& dense_dir);
+
+}  // namespace ento3d

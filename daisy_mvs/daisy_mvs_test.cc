@@ -1,0 +1,199 @@
+#include "daisy_mvs/daisy_mvs.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/ply_io.h"
+#include "core/rig_model.h"
+#include "core/test_util.h"
+#include "daisy_mvs/epipolar_matcher.h"
+
+namespace ento3d {
+namespace {
+
+constexpr double kSphereRadius = 10.0;
+
+// A smooth solid texture: a sum of 3D sinusoids, so views agree exactly.
+double Texture(const Eigen::Vector3d& x) {
+  static const double kWaves[][5] = {
+      {1.3, 0.2, -0.7, 0.3, 40},  {-0.4, 2.1, 0.5, 1.1, 35},
+      {0.9, -1.2, 1.8, 2.0, 30},  {2.7, 0.8, 0.1, 0.7, 20},
+      {-1.9, -2.2, 1.0, 1.7, 18}, {0.3, 1.4, -2.9, 0.2, 22},
+      {3.5, -1.1, 2.2, 1.3, 12},  {-2.8, 3.1, -0.6, 2.4, 12}};
+  double value = 128;
+  for (const auto& w : kWaves)
+    value += w[4] * std::sin(w[0] * x.x() + w[1] * x.y() + w[2] * x.z() + w[3]);
+  return value;
+}
+
+// Renders a textured sphere at the origin with 2x2 supersampling; returns
+// the true depth too.
+MvsView RenderView(const Camera& camera, const Rigid3& cam_from_world,
+                   const std::string& name, cv::Mat* true_depth) {
+  MvsView view;
+  view.name = name;
+  view.camera = camera;
+  view.cam_from_world = cam_from_world;
+  view.gray = cv::Mat(camera.height, camera.width, CV_8U);
+  view.mask = cv::Mat::zeros(camera.height, camera.width, CV_8U);
+  *true_depth = cv::Mat::zeros(camera.height, camera.width, CV_32F);
+  const Rigid3 world_from_cam = cam_from_world.Inverse();
+  const Eigen::Vector3d centre = world_from_cam.translation;
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      double sum = 0;
+      int hits = 0;
+      for (int s = 0; s < 4; ++s) {
+        const Eigen::Vector2d px(x + 0.25 + 0.5 * (s % 2),
+                                 y + 0.25 + 0.5 * (s / 2));
+        const Eigen::Vector3d ray =
+            world_from_cam.rotation * camera.RayFromPixel(px);
+        BoundingSphere sphere;
+        sphere.radius = kSphereRadius;
+        double near_depth, far_depth;
+        if (RayDepthRange(centre, ray, sphere, &near_depth, &far_depth)) {
+          sum += Texture(centre + near_depth * ray);
+          ++hits;
+        } else {
+          sum += 20;
+        }
+      }
+      view.gray.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(sum / 4);
+      if (hits == 4) view.mask.at<uint8_t>(y, x) = 255;
+      const Eigen::Vector3d ray =
+          world_from_cam.rotation *
+          camera.RayFromPixel(Eigen::Vector2d(x + 0.5, y + 0.5));
+      BoundingSphere sphere;
+      sphere.radius = kSphereRadius;
+      double near_depth, far_depth;
+      if (RayDepthRange(centre, ray, sphere, &near_depth, &far_depth)) {
+        true_depth->at<float>(y, x) = static_cast<float>(near_depth);
+      }
+    }
+  }
+  return view;
+}
+
+struct SphereScene {
+  std::vector<MvsView> views;
+  std::vector<cv::Mat> true_depths;
+};
+
+SphereScene MakeScene(int pans) {
+  RigConfig config;
+  config.camera.model = "PINHOLE";
+  config.camera.width = 240;
+  config.camera.height = 180;
+  config.camera.pixel_size_mm =
+      65.0 / 1000.0;  // f = 1000 px at 150 mm: 1 mm = 6.7 px
+  config.acquisition.tilts_deg = {-15, 15};
+  config.acquisition.pan_count = pans;
+  config.acquisition.pan_step_deg = 360.0 / pans;
+  const RigModel rig(config);
+  SphereScene scene;
+  for (const RigView& v : rig.views()) {
+    cv::Mat depth;
+    scene.views.push_back(
+        RenderView(rig.MakeCamera(), rig.CamFromWorld(v), v.name, &depth));
+    scene.views.back().image_id = v.index + 1;
+    scene.true_depths.push_back(depth);
+  }
+  return scene;
+}
+
+TEST(DaisyMvs, NeighboursCoverPanAndTilt) {
+  const SphereScene scene = MakeScene(20);
+  BoundingSphere sphere;
+  sphere.radius = 12;
+  const std::vector<int> n = SelectNeighbours(scene.views, 1, sphere, 4, 5, 50);
+  ASSERT_EQ(n.size(), 4u);
+  // View 1 is tilt 0 (-15 deg), pan 1: pans 0 and 2 and the view above.
+  EXPECT_NE(std::find(n.begin(), n.end(), 0), n.end());
+  EXPECT_NE(std::find(n.begin(), n.end(), 2), n.end());
+  EXPECT_NE(std::find(n.begin(), n.end(), 21), n.end());
+}
+
+TEST(DaisyMvs, RecoversSphereDepth) {
+  const SphereScene scene = MakeScene(20);
+  DaisyMvsOptions options;
+  options.stride = 2;
+  options.bounding_sphere_radius = 14;
+  const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
+  EXPECT_EQ(result.summary.views_with_depth, 40) << result.summary.Report();
+
+  // Per-pixel depth error against the truth, in ground pixels.
+  std::vector<double> errors;
+  long masked = 0;
+  for (size_t i = 0; i < scene.views.size(); ++i) {
+    const ViewDepth& vd = result.depths[i];
+    for (int r = 0; r < vd.depth.rows; ++r) {
+      for (int c = 0; c < vd.depth.cols; ++c) {
+        const float truth = scene.true_depths[i].at<float>(r * 2, c * 2);
+        if (scene.views[i].mask.at<uint8_t>(r * 2, c * 2) == 0) continue;
+        ++masked;
+        const float d = vd.depth.at<float>(r, c);
+        if (d > 0) errors.push_back(std::abs(d - truth) / (truth / 1000.0));
+      }
+    }
+  }
+  ASSERT_FALSE(errors.empty());
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  const double p90 = errors[errors.size() * 9 / 10];
+  const double coverage = static_cast<double>(errors.size()) / masked;
+  std::printf("depth error (ground px): median %.3f, p90 %.3f; coverage %.3f\n",
+              median, p90, coverage);
+  EXPECT_LT(median, 1.0) << result.summary.Report();
+  EXPECT_LT(p90, 4.0);
+  EXPECT_GT(coverage, 0.6) << result.summary.Report();
+
+  // Fused points lie on the sphere.
+  ASSERT_GT(result.fused.size(), 1000u);
+  std::vector<double> radial;
+  for (const auto& p : result.fused.points)
+    radial.push_back(std::abs(p.cast<double>().norm() - kSphereRadius));
+  std::sort(radial.begin(), radial.end());
+  EXPECT_LT(radial[radial.size() / 2], 0.15);  // ~1 ground pixel = 0.15 mm
+  EXPECT_TRUE(result.fused.IsConsistent());
+}
+
+TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {
+  SphereScene scene = MakeScene(20);
+  scene.views[3].mask.setTo(0);
+  DaisyMvsOptions options;
+  options.stride = 4;
+  options.bounding_sphere_radius = 14;
+  const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
+  ASSERT_FALSE(result.summary.warnings.empty());
+  EXPECT_NE(result.summary.warnings[0].find("t0_p03"), std::string::npos);
+  EXPECT_TRUE(result.depths[3].depth.empty());
+  EXPECT_GT(result.summary.views_with_depth, 35);
+
+  // A view far from all others has no neighbours and is skipped, not fatal.
+  std::vector<MvsView> lonely = {scene.views[0]};
+  const DaisyMvsResult alone = RunDaisyMvs(lonely, options);
+  EXPECT_EQ(alone.summary.views_with_depth, 0);
+  EXPECT_FALSE(alone.summary.warnings.empty());
+
+  DaisyMvsOptions bad = options;
+  bad.min_consistent_pairs = 9;
+  EXPECT_THROW(RunDaisyMvs(scene.views, bad), OptionError);
+}
+
+TEST(DaisyMvs, WritesOutputs) {
+  const SphereScene scene = MakeScene(20);
+  DaisyMvsOptions options;
+  options.stride = 4;
+  options.bounding_sphere_radius = 14;
+  const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
+  const auto dir = testing::FreshTempDir("daisy_mvs_outputs");
+  WriteDaisyMvsResult(result, scene.views, dir);
+  EXPECT_TRUE(std::filesystem::exists(dir / "depth" / "t0_p00.pfm"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "depth_preview" / "t1_p05.png"));
+  EXPECT_EQ(ReadPlyPointCloud(dir / "fused.ply").size(), result.fused.size());
+}
+
+}  // namespace
+}  // namespace ento3d

@@ -1,0 +1,52 @@
+#include "daisy_mvs/mvs_options.h"
+
+#include "core/error.h"
+
+namespace ento3d {
+
+bool DaisyMvsOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    *error = "DaisyMvsOptions::" + what;
+    return false;
+  };
+  if (!daisy.Check(error)) return false;
+  if (num_neighbours < 1)
+    return fail(StrCat("num_neighbours = ", num_neighbours,
+                       ". Violated constraint: num_neighbours >= 1"));
+  if (!(min_triangulation_angle_deg >= 0 &&
+        min_triangulation_angle_deg < max_triangulation_angle_deg &&
+        max_triangulation_angle_deg <= 180)) {
+    return fail("min/max_triangulation_angle_deg: need 0 <= min < max <= 180");
+  }
+  if (stride < 1)
+    return fail(
+        StrCat("stride = ", stride, ". Violated constraint: stride >= 1"));
+  if (!(sample_step_px > 0))
+    return fail(StrCat("sample_step_px = ", sample_step_px,
+                       ". Violated constraint: sample_step_px > 0"));
+  if (max_samples < 8)
+    return fail(StrCat("max_samples = ", max_samples,
+                       ". Violated constraint: max_samples >= 8"));
+  if (!(score_sigma > 0))
+    return fail(StrCat("score_sigma = ", score_sigma,
+                       ". Violated constraint: score_sigma > 0"));
+  if (!(ratio_threshold >= 1))
+    return fail(StrCat("ratio_threshold = ", ratio_threshold,
+                       ". Violated constraint: ratio_threshold >= 1"));
+  if (second_best_exclusion < 1)
+    return fail("second_best_exclusion: must be >= 1");
+  if (!(consistency_ground_px > 0))
+    return fail("consistency_ground_px: must be > 0");
+  if (min_consistent_pairs < 1 || min_consistent_pairs > num_neighbours) {
+    return fail(StrCat(
+        "min_consistent_pairs = ", min_consistent_pairs,
+        ". Violated constraint: 1 <= min_consistent_pairs <= num_neighbours"));
+  }
+  if (mask_dilation_px < 0 || allowed_mask_misses < 0)
+    return fail("mask_dilation_px/allowed_mask_misses: must be >= 0");
+  if (!(descriptor_cache_gb > 0))
+    return fail("descriptor_cache_gb: must be > 0");
+  return true;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,64 @@
+// Options of DAISY multi-view stereo (REFERENCES.md §1, after Tola, Strecha
+// and Fua 2012). Where the paper gives a constant it is the default.
+#pragma once
+
+#include <string>
+
+#include "daisy_mvs/daisy_options.h"
+
+namespace ento3d {
+
+struct DaisyMvsOptions {
+  DaisyOptions daisy;
+
+  // Neighbour views matched against each reference view.
+  int num_neighbours = 4;
+  // Neighbours must see the scene centre at a triangulation angle in this
+  // range (degrees) from the reference view.
+  double min_triangulation_angle_deg = 5.0;
+  double max_triangulation_angle_deg = 50.0;
+
+  // Reference pixels are matched every `stride` pixels in x and y.
+  int stride = 1;
+  // Depth samples along the epipolar line are this many pixels apart in the
+  // neighbour view (about one pixel, as the paper).
+  double sample_step_px = 1.0;
+  // Most samples on one epipolar segment (bounds the work per pixel).
+  int max_samples = 1500;
+
+  // Score S = exp(-||d_i - d_j||^2 / sigma), descriptors of unit histograms.
+  double score_sigma = 4.0;
+  // Accept the best depth only if S_best / S_second exceeds this (paper).
+  double ratio_threshold = 1.25;
+  // The second best is searched outside this many samples around the best.
+  int second_best_exclusion = 3;
+
+  // Two depths of one pixel agree when they differ by at most this many
+  // ground pixels (the pixel's footprint at its depth). The paper's 5%
+  // relative error is far too loose at macro scale (7.5 mm at 150 mm).
+  double consistency_ground_px = 3.0;
+  // A depth is kept when at least this many neighbour pairs (itself
+  // included) agree on it. num_neighbours (4) reproduces the paper's C = 3
+  // (the three other pairs all agree).
+  int min_consistent_pairs = 2;
+
+  // Masks are dilated by this many pixels before matching and filtering, so
+  // that thin parts at a mask's edge survive.
+  int mask_dilation_px = 3;
+  // A fused point must project inside the (dilated) mask of every view that
+  // sees it, except at most this many (0 = the paper's strict carving).
+  int allowed_mask_misses = 1;
+
+  // Depth range: the scene lies inside this sphere (world units). A radius
+  // <= 0 derives it from the sparse points, or else from the cameras.
+  double bounding_sphere_radius = 0.0;
+  double bounding_sphere_centre[3] = {0.0, 0.0, 0.0};
+
+  // Memory for cached dense descriptors of the views in flight; views are
+  // evicted least recently used first (a 5 MP view at 25% mask ~ 0.3 GB).
+  double descriptor_cache_gb = 3.0;
+
+  bool Check(std::string* error) const;
+};
+
+}  // namespace ento3d
