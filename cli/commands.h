@@ -11,5 +11,7 @@ void AddRigCommand(CLI::App& app);
 void AddInfoCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
+void AddColmapCommands(CLI::App& app);
+void AddDensifyCommand(CLI::App& app);
 
 }  // namespace ento3d::cli

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   ento3d::cli::AddInfoCommand(app);
   ento3d::cli::AddSynthCommand(app);
   ento3d::cli::AddEvalCommand(app);
+  ento3d::cli::AddColmapCommands(app);
+  ento3d::cli::AddDensifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,1 +1,34 @@
-# colmap_bridge: see the module's issue; nothing built here yet.
+# colmap_bridge: the only module that knows COLMAP's files (database, sparse
+# models) and executable. SQLite and zlib stay inside the .cc files.
+find_package(ZLIB REQUIRED)
+
+add_library(ento3d_colmap_bridge
+  colmap_project.cc
+  colmap_runner.cc
+  database.cc
+  database_schema.cc
+  dtu.cc
+  image_name.cc
+  middlebury.cc
+  model_binary.cc
+  model_io.cc
+  model_text.cc
+  npz.cc
+  projection_matrix.cc
+  reconstruction_ply.cc
+  sqlite_util.cc
+)
+target_link_libraries(ento3d_colmap_bridge
+  PUBLIC ento3d_core
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
+
+ento3d_add_test(colmap_bridge database SOURCES database_test.cc
+                LIBS ento3d_colmap_bridge SQLite::SQLite3)
+ento3d_add_test(colmap_bridge model_io SOURCES model_io_test.cc
+                LIBS ento3d_colmap_bridge)
+ento3d_add_test(colmap_bridge colmap_runner SOURCES colmap_runner_test.cc
+                LIBS ento3d_colmap_bridge)
+ento3d_add_test(colmap_bridge converters SOURCES converters_test.cc
+                LIBS ento3d_colmap_bridge ZLIB::ZLIB)
+ento3d_add_test(colmap_bridge colmap_project SOURCES colmap_project_test.cc
+                LIBS ento3d_colmap_bridge)

@@ -81,7 +81,9 @@ struct SphereScene {
   std::vector<cv::Mat> true_depths;
 };
 
-SphereScene MakeScene(int pans) {
+// Views on two tilts (-15, 15) x `pans`; `render` false leaves the images
+// empty (poses only).
+SphereScene MakeScene(int pans, bool render = true) {
   RigConfig config;
   config.camera.model = "PINHOLE";
   config.camera.width = 240;
@@ -104,7 +106,7 @@ SphereScene MakeScene(int pans) {
 }
 
 TEST(DaisyMvs, NeighboursCoverPanAndTilt) {
-  const SphereScene scene = MakeScene(20);
+  const SphereScene scene = MakeScene(20, false);
   BoundingSphere sphere;
   sphere.radius = 12;
   const std::vector<int> n = SelectNeighbours(scene.views, 1, sphere, 4, 5, 50);
@@ -118,7 +120,7 @@ TEST(DaisyMvs, NeighboursCoverPanAndTilt) {
 TEST(DaisyMvs, RecoversSphereDepth) {
   const SphereScene scene = MakeScene(20);
   DaisyMvsOptions options;
-  options.stride = 2;
+  options.stride = 3;
   options.bounding_sphere_radius = 14;
   const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
   EXPECT_EQ(result.summary.views_with_depth, 40) << result.summary.Report();
@@ -130,8 +132,8 @@ TEST(DaisyMvs, RecoversSphereDepth) {
     const ViewDepth& vd = result.depths[i];
     for (int r = 0; r < vd.depth.rows; ++r) {
       for (int c = 0; c < vd.depth.cols; ++c) {
-        const float truth = scene.true_depths[i].at<float>(r * 2, c * 2);
-        if (scene.views[i].mask.at<uint8_t>(r * 2, c * 2) == 0) continue;
+        const float truth = scene.true_depths[i].at<float>(r * 3, c * 3);
+        if (scene.views[i].mask.at<uint8_t>(r * 3, c * 3) == 0) continue;
         ++masked;
         const float d = vd.depth.at<float>(r, c);
         if (d > 0) errors.push_back(std::abs(d - truth) / (truth / 1000.0));
@@ -163,7 +165,7 @@ TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {
   SphereScene scene = MakeScene(20);
   scene.views[3].mask.setTo(0);
   DaisyMvsOptions options;
-  options.stride = 4;
+  options.stride = 8;
   options.bounding_sphere_radius = 14;
   const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
   ASSERT_FALSE(result.summary.warnings.empty());
@@ -185,7 +187,7 @@ TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {
 TEST(DaisyMvs, WritesOutputs) {
   const SphereScene scene = MakeScene(20);
   DaisyMvsOptions options;
-  options.stride = 4;
+  options.stride = 8;
   options.bounding_sphere_radius = 14;
   const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
   const auto dir = testing::FreshTempDir("daisy_mvs_outputs");

@@ -1,0 +1,130 @@
+// ento3d densify: DAISY multi-view stereo over a specimen folder's views.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cli/commands.h"
+#include "cli/posed_views.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/logging.h"
+#include "daisy_mvs/daisy_mvs.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d::cli {
+namespace {
+
+struct DensifyCommandOptions {
+  std::string folder;
+  std::string poses = "auto";
+  std::string out;  // default FOLDER/dense
+  bool no_masks = false;
+  DaisyMvsOptions mvs;
+};
+
+std::vector<MvsView> LoadViews(const fs::path& folder,
+                               const Reconstruction& poses, bool use_masks) {
+  std::vector<MvsView> views;
+  for (const auto& [id, image] : poses.images()) {
+    const fs::path path = folder / "images" / image.name;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      LogWarning(path.string(), ": missing, view skipped");
+      continue;
+    }
+    MvsView view;
+    view.image_id = id;
+    view.name = fs::path(image.name).stem().string();
+    view.camera = poses.camera(image.camera_id);
+    view.cam_from_world = image.cam_from_world;
+    view.color = ReadImage(path, ImageReadMode::kColor);
+    cv::cvtColor(view.color, view.gray, cv::COLOR_BGR2GRAY);
+    Require<FormatError>(view.gray.cols == view.camera.width &&
+                             view.gray.rows == view.camera.height,
+                         path.string(), ": image is ", view.gray.cols, "x",
+                         view.gray.rows, " but its camera is ",
+                         view.camera.width, "x", view.camera.height);
+    const fs::path mask_path = folder / "masks" / (view.name + ".png");
+    if (use_masks && fs::exists(mask_path, ec)) {
+      view.mask = ReadImage(mask_path, ImageReadMode::kGray);
+      Require<FormatError>(view.mask.size() == view.gray.size(),
+                           mask_path.string(),
+                           ": mask size differs from its image");
+    } else if (use_masks) {
+      LogWarning(mask_path.string(), ": no mask, the whole view is matched");
+    }
+    views.push_back(std::move(view));
+  }
+  return views;
+}
+
+void RunDensify(const DensifyCommandOptions& options) {
+  const fs::path folder(options.folder);
+  std::string source;
+  const Reconstruction poses = LoadPoses(folder, options.poses, &source);
+  std::vector<MvsView> views = LoadViews(folder, poses, !options.no_masks);
+  Require<FileError>(!views.empty(), (folder / "images").string(),
+                     ": no posed views found");
+  LogInfo("densify: ", views.size(), " views, poses from ", source);
+  std::vector<Eigen::Vector3d> sparse_points;
+  for (const auto& [id, point] : poses.points3D())
+    sparse_points.push_back(point.xyz);
+  const DaisyMvsResult result = RunDaisyMvs(views, options.mvs, sparse_points);
+  const fs::path out =
+      options.out.empty() ? folder / "dense" : fs::path(options.out);
+  WriteDaisyMvsResult(result, views, out);
+  std::printf("%s", result.summary.Report().c_str());
+  std::printf(
+      "wrote %s (cloud) and per-view depth, confidence and normal maps\n",
+      (out / "fused.ply").c_str());
+}
+
+}  // namespace
+
+void AddDensifyCommand(CLI::App& app) {
+  auto options = std::make_shared<DensifyCommandOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("densify",
+                         "Dense point cloud by DAISY multi-view stereo -> "
+                         "dense/ (depth maps, fused.ply)");
+  cmd->add_option("folder", options->folder,
+                  "Specimen folder with images/ (and masks/)")
+      ->required();
+  cmd->add_option("--poses", options->poses, kPoseSourceHelp);
+  cmd->add_option("--out", options->out,
+                  "Output folder (default FOLDER/dense)");
+  cmd->add_flag("--no-masks", options->no_masks,
+                "Ignore masks/ and match whole views");
+  DaisyMvsOptions& m = options->mvs;
+  cmd->add_option("--stride", m.stride, "Match every N-th pixel in x and y")
+      ->capture_default_str();
+  cmd->add_option("--neighbours", m.num_neighbours,
+                  "Neighbour views per reference view")
+      ->capture_default_str();
+  cmd->add_option("--ratio", m.ratio_threshold,
+                  "Best/second-best score ratio to accept a depth")
+      ->capture_default_str();
+  cmd->add_option("--min-consistent", m.min_consistent_pairs,
+                  "Neighbour pairs that must agree on a depth")
+      ->capture_default_str();
+  cmd->add_option("--consistency-px", m.consistency_ground_px,
+                  "Depth agreement tolerance, in ground pixels")
+      ->capture_default_str();
+  cmd->add_option(
+         "--mask-misses", m.allowed_mask_misses,
+         "Views whose mask a point may fall outside (0 = strict carving)")
+      ->capture_default_str();
+  cmd->add_option("--sphere-radius", m.bounding_sphere_radius,
+                  "Scene radius around the origin (mm); 0 = from sparse points "
+                  "or cameras")
+      ->capture_default_str();
+  cmd->add_option("--cache-gb", m.descriptor_cache_gb,
+                  "Memory for cached descriptors")
+      ->capture_default_str();
+  cmd->callback([options] { RunDensify(*options); });
+}
+
+}  // namespace ento3d::cli

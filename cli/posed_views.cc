@@ -1,0 +1,34 @@
+#include "cli/posed_views.h"
+
+#include "colmap_bridge/model_io.h"
+#include "core/error.h"
+#include "core/rig_config_io.h"
+#include "core/rig_model.h"
+#include "synth/truth_io.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d::cli {
+
+Reconstruction LoadPoses(const fs::path& folder, const std::string& source,
+                         std::string* used_source) {
+  std::error_code ec;
+  std::string chosen = source;
+  if (chosen == "auto")
+    chosen = fs::exists(folder / "sparse", ec) ? "sparse" : "rig";
+  *used_source = chosen;
+  if (chosen == "rig") {
+    const RigModel rig(LoadRigConfig(folder / "rig.yaml"));
+    return rig.MakeReconstruction(rig.config().acquisition.reference_slice);
+  }
+  if (chosen == "truth") return ReadPosesJson(folder / "truth" / "poses.json");
+  if (chosen == "sparse") {
+    throw OptionError(StrCat(folder.string(),
+                             "/sparse: reading COLMAP models needs "
+                             "colmap_bridge; use --poses rig or truth"));
+  }
+  throw OptionError(
+      StrCat("--poses ", source, ": unknown pose source; ", kPoseSourceHelp));
+}
+
+}  // namespace ento3d::cli

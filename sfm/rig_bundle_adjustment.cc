@@ -1,0 +1,287 @@
+#include "sfm/rig_bundle_adjustment.h"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include <ceres/ceres.h>
+
+#include "core/error.h"
+#include "core/logging.h"
+#include "core/rig_config_io.h"
+#include "sfm/bundle_costs.h"
+#include "sfm/solver_setup.h"
+
+namespace ento3d {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// Indices of the packed geometry that stay at their prior values.
+std::vector<int> FixedGeometry(const RigBundleAdjustmentOptions& o) {
+  std::vector<int> fixed = {kRigPanZeroOffset, kRigPanAxisOffsetZ, kRigRailStep,
+                            kRigRailDirectionX, kRigRailDirectionY};
+  auto hold = [&](bool refine, std::initializer_list<int> indices) {
+    if (!refine) fixed.insert(fixed.end(), indices);
+  };
+  hold(o.refine_distance, {kRigDistance});
+  hold(o.refine_tilt_zero_offset, {kRigTiltZeroOffset});
+  hold(o.refine_tilt_scale, {kRigTiltScale});
+  hold(o.refine_pan_scale, {kRigPanScale});
+  hold(o.refine_pan_axis_tilt, {kRigPanAxisTiltX, kRigPanAxisTiltY});
+  hold(o.refine_pan_axis_offset, {kRigPanAxisOffsetX, kRigPanAxisOffsetY});
+  hold(o.refine_camera_rotation,
+       {kRigCameraRotationX, kRigCameraRotationY, kRigCameraRotationZ});
+  hold(o.refine_camera_offset, {kRigCameraOffsetX, kRigCameraOffsetY});
+  std::sort(fixed.begin(), fixed.end());
+  return fixed;
+}
+
+// A per-view correction: angle-axis (3) and translation (3).
+using Correction = std::array<double, 6>;
+
+Rigid3 CorrectedPose(const Rigid3& rig_pose, const Correction& c) {
+  const Eigen::Vector3d aa(c[0], c[1], c[2]);
+  const double angle = aa.norm();
+  const Eigen::Quaterniond r =
+      angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, aa / angle))
+                : Eigen::Quaterniond::Identity();
+  return Rigid3(r, Eigen::Vector3d(c[3], c[4], c[5])) * rig_pose;
+}
+
+}  // namespace
+
+bool RigBundleAdjustmentOptions::Check(std::string* error) const {
+  if (!IsKnownLoss(loss)) {
+    *error = StrCat("RigBundleAdjustmentOptions::loss = ", loss,
+                    ". Use cauchy, huber or none");
+    return false;
+  }
+  if (!(loss_scale_px > 0) || max_iterations < 1 || num_threads < 1) {
+    *error =
+        "RigBundleAdjustmentOptions: loss_scale_px, max_iterations and "
+        "num_threads must be positive";
+    return false;
+  }
+  if (per_view_rotation_sigma_deg < 0 || per_view_position_sigma_mm < 0 ||
+      ((per_view_rotation_sigma_deg > 0) != (per_view_position_sigma_mm > 0))) {
+    *error =
+        "RigBundleAdjustmentOptions: per-view sigmas must both be positive (or "
+        "both 0 = off)";
+    return false;
+  }
+  return true;
+}
+
+RigBundleAdjustmentSummary RigBundleAdjust(
+    const RigModel& rig, const RigBundleAdjustmentOptions& options,
+    Reconstruction* reconstruction) {
+  std::string error;
+  if (!options.Check(&error)) throw OptionError(error);
+  Require(reconstruction->cameras().size() == 1,
+          "rig adjustment: expects one shared camera, got ",
+          reconstruction->cameras().size());
+  RigBundleAdjustmentSummary summary;
+  AdjustmentReport& report = summary.report;
+  report.before = ComputeResidualStats(*reconstruction);
+
+  // Which rig view each image is.
+  std::map<std::string, const RigView*> views_by_name;
+  for (const RigView& v : rig.views()) views_by_name[v.name] = &v;
+  std::map<image_t, const RigView*> view_of;
+  std::map<image_t, long> observations;
+  for (const auto& [id, point] : reconstruction->points3D()) {
+    for (const TrackElement& e : point.track) ++observations[e.image_id];
+  }
+  for (const auto& [id, image] : reconstruction->images()) {
+    const std::string stem = image.name.substr(0, image.name.find_last_of('.'));
+    auto it = views_by_name.find(stem);
+    if (it == views_by_name.end()) {
+      report.excluded_views.push_back(image.name +
+                                      ": not a view of the rig plan");
+    } else if (observations[id] == 0) {
+      report.excluded_views.push_back(image.name + ": no observations");
+    } else {
+      view_of[id] = it->second;
+    }
+  }
+  Require(!view_of.empty(),
+          "rig adjustment: no image with observations is a rig view");
+
+  Camera& camera =
+      reconstruction->camera(reconstruction->cameras().begin()->first);
+  summary.initial_geometry = rig.config().geometry;
+  summary.initial_camera_params = camera.params;
+  std::array<double, kNumRigGeometryParams> geometry =
+      PackRigGeometry(rig.config().geometry);
+  const double slice = rig.config().acquisition.reference_slice;
+  const bool corrections = options.per_view_rotation_sigma_deg > 0;
+  std::map<image_t, Correction> correction;
+
+  ceres::Problem problem;
+  std::vector<point3D_t> point_ids;
+  for (const auto& [pid, unused] : reconstruction->points3D())
+    point_ids.push_back(pid);
+  for (const point3D_t pid : point_ids) {
+    Point3D& point = reconstruction->point3D(pid);
+    for (const TrackElement& e : point.track) {
+      auto view = view_of.find(e.image_id);
+      if (view == view_of.end()) continue;
+      const Eigen::Vector2d& xy =
+          reconstruction->image(e.image_id).points2D[e.point2D_idx].xy;
+      const RigView& v = *view->second;
+      VisitCameraModel(camera.model_id, [&](auto m) {
+        using Model = decltype(m);
+        using Cost = RigReprojectionCost<Model>;
+        Cost* cost = new Cost(xy, v.tilt_deg, v.pan_deg, slice, 1.0);
+        if (corrections) {
+          auto* f =
+              new ceres::AutoDiffCostFunction<Cost, 2, kNumRigGeometryParams,
+                                              Model::kNumParams, 3, 6>(cost);
+          Correction& c =
+              correction.try_emplace(e.image_id, Correction{}).first->second;
+          problem.AddResidualBlock(
+              f, MakeLoss(options.loss, options.loss_scale_px), geometry.data(),
+              camera.params.data(), point.xyz.data(), c.data());
+        } else {
+          auto* f =
+              new ceres::AutoDiffCostFunction<Cost, 2, kNumRigGeometryParams,
+                                              Model::kNumParams, 3>(cost);
+          problem.AddResidualBlock(
+              f, MakeLoss(options.loss, options.loss_scale_px), geometry.data(),
+              camera.params.data(), point.xyz.data());
+        }
+      });
+    }
+  }
+  for (auto& [id, c] : correction) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CorrectionPriorCost, 6, 6>(
+            new CorrectionPriorCost(
+                options.per_view_rotation_sigma_deg * kDegToRad,
+                options.per_view_position_sigma_mm)),
+        nullptr, c.data());
+  }
+  const std::vector<int> fixed_geometry = FixedGeometry(options);
+  HoldParameters(&problem, geometry.data(), kNumRigGeometryParams,
+                 fixed_geometry);
+  const std::vector<int> fixed_camera = FixedCameraParams(
+      camera, options.refine_focal_length, options.refine_principal_point,
+      options.refine_extra_params);
+  HoldParameters(&problem, camera.params.data(),
+                 static_cast<int>(camera.params.size()), fixed_camera);
+  report.residual_blocks = problem.NumResidualBlocks();
+
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(MakeSolverOptions(options.max_iterations, options.num_threads),
+               &problem, &solver_summary);
+  report.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  report.iterations = static_cast<int>(solver_summary.iterations.size());
+  report.termination = solver_summary.BriefReport();
+
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    summary.geometry_refined[i] =
+        std::find(fixed_geometry.begin(), fixed_geometry.end(), i) ==
+        fixed_geometry.end();
+  }
+  summary.camera_stddev.assign(camera.params.size(), 0.0);
+  if (options.compute_covariance && solver_summary.IsSolutionUsable()) {
+    ceres::Covariance::Options cov_options;
+    cov_options.num_threads = options.num_threads;
+    cov_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(cov_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {
+        {geometry.data(), geometry.data()},
+        {camera.params.data(), camera.params.data()}};
+    if (problem.IsParameterBlockConstant(camera.params.data()))
+      blocks.pop_back();
+    if (covariance.Compute(blocks, &problem)) {
+      std::vector<double> g(kNumRigGeometryParams * kNumRigGeometryParams);
+      covariance.GetCovarianceBlock(geometry.data(), geometry.data(), g.data());
+      for (int i = 0; i < kNumRigGeometryParams; ++i) {
+        summary.geometry_stddev[i] =
+            std::sqrt(std::max(0.0, g[i * kNumRigGeometryParams + i]));
+      }
+      if (blocks.size() == 2) {
+        const size_t n = camera.params.size();
+        std::vector<double> c(n * n);
+        covariance.GetCovarianceBlock(camera.params.data(),
+                                      camera.params.data(), c.data());
+        for (size_t i = 0; i < n; ++i)
+          summary.camera_stddev[i] = std::sqrt(std::max(0.0, c[i * n + i]));
+      }
+      summary.covariance_ok = true;
+    } else {
+      LogWarning(
+          "rig adjustment: covariance is rank deficient; no standard "
+          "deviations");
+    }
+  }
+
+  // Write the poses back from the adjusted rig.
+  RigConfig adjusted = rig.config();
+  adjusted.geometry = UnpackRigGeometry(geometry);
+  const RigModel adjusted_rig(adjusted);
+  for (const auto& [id, view] : view_of) {
+    Rigid3 pose = adjusted_rig.CamFromWorld(*view, slice);
+    auto c = correction.find(id);
+    if (c != correction.end()) pose = CorrectedPose(pose, c->second);
+    reconstruction->image(id).cam_from_world = pose;
+  }
+  summary.geometry = adjusted.geometry;
+  summary.camera_params = camera.params;
+  reconstruction->UpdateReprojectionErrors();
+  report.after = ComputeResidualStats(*reconstruction);
+  report.views = PerViewResiduals(*reconstruction, options.flag_factor,
+                                  &report.flagged_views);
+  return summary;
+}
+
+std::string RigBundleAdjustmentSummary::FullReport() const {
+  std::ostringstream out;
+  out.precision(6);
+  out << "rig adjustment: " << report.residual_blocks << " observations, "
+      << report.iterations << " iterations, " << report.solve_seconds << " s\n"
+      << "  reprojection error (px): mean " << report.before.mean_px << " -> "
+      << report.after.mean_px << ", median " << report.before.median_px
+      << " -> " << report.after.median_px << ", p90 " << report.before.p90_px
+      << " -> " << report.after.p90_px << "\n"
+      << "  " << report.termination << "\n";
+  const auto initial = PackRigGeometry(initial_geometry),
+             final = PackRigGeometry(geometry);
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    if (!geometry_refined[i]) continue;
+    out << "  " << RigGeometryParamName(i) << ": " << initial[i] << " -> "
+        << final[i];
+    if (covariance_ok) out << " +- " << geometry_stddev[i];
+    out << "\n";
+  }
+  for (size_t i = 0; i < camera_params.size(); ++i) {
+    if (camera_params[i] == initial_camera_params[i]) continue;
+    out << "  camera param " << i << ": " << initial_camera_params[i] << " -> "
+        << camera_params[i];
+    if (covariance_ok) out << " +- " << camera_stddev[i];
+    out << "\n";
+  }
+  for (const std::string& v : report.flagged_views)
+    out << "  high residuals: " << v << "\n";
+  for (const std::string& v : report.excluded_views)
+    out << "  excluded: " << v << "\n";
+  return out.str();
+}
+
+std::string RigBundleAdjustmentSummary::GeometryYamlFragment() const {
+  // The geometry section of a full rig.yaml with these values.
+  RigConfig config;
+  config.geometry = geometry;
+  const std::string yaml = RigConfigToYaml(config);
+  const size_t begin = yaml.find("geometry:");
+  const size_t end = yaml.find("acquisition:");
+  return yaml.substr(begin, end - begin);
+}
+
+}  // namespace ento3d

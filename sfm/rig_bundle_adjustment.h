@@ -1,0 +1,82 @@
+// Rig-model bundle adjustment: every pose is a function of the rig's few
+// physical parameters (core/rig_model.h), estimated together with the shared
+// intrinsics and the 3D points from the observations of a Reconstruction.
+//
+// Gauge: the world frame is the rig's (origin on the pan axis, z along it),
+// so rotating the scene about z or sliding it along z changes nothing in the
+// images: pan_zero_offset_deg and pan_axis_offset_mm.z are held at their
+// priors. Scale likewise: distance_mm is held (the rail step is the only
+// other metric cue), so a wrong distance shows up as a scale error.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "core/reconstruction.h"
+#include "core/rig_model.h"
+#include "sfm/adjustment_report.h"
+
+namespace ento3d {
+
+struct RigBundleAdjustmentOptions {
+  // Which rig parameters to estimate (the others stay at rig.yaml's values).
+  // Off by default: a tilt zero offset is exactly a tilt of the pan axis
+  // about y (seen from the specimen's frame), so only one can be estimated.
+  bool refine_tilt_zero_offset = false;
+  bool refine_tilt_scale = false;
+  bool refine_pan_scale = false;
+  bool refine_pan_axis_tilt = true;
+  bool refine_pan_axis_offset = true;  // x and y; z is gauge
+  bool refine_camera_rotation = true;
+  // Off by default: a sideways camera offset equals a pan-axis offset along
+  // the tilt axis, and vertically, to first order, a camera pitch.
+  bool refine_camera_offset = false;
+  bool refine_distance = false;  // scale gauge: only with an external scale
+  // Intrinsics.
+  bool refine_focal_length = true;
+  bool refine_principal_point = false;
+  bool refine_extra_params = false;  // distortion
+  // A small free correction per view, held near zero by these sigmas
+  // (0 disables it): absorbs what the rig model does not describe.
+  double per_view_rotation_sigma_deg = 0.0;
+  double per_view_position_sigma_mm = 0.0;
+  // Robust loss on reprojection errors: "cauchy", "huber" or "none", with
+  // its scale in pixels.
+  std::string loss = "cauchy";
+  double loss_scale_px = 2.0;
+  int max_iterations = 100;
+  int num_threads = 2;
+  // Standard deviations of the estimated parameters from the covariance.
+  bool compute_covariance = true;
+  // Views whose mean residual exceeds this multiple of the median view's are
+  // flagged.
+  double flag_factor = 3.0;
+
+  bool Check(std::string* error) const;
+};
+
+struct RigBundleAdjustmentSummary {
+  AdjustmentReport report;
+  RigGeometry initial_geometry, geometry;
+  std::array<double, kNumRigGeometryParams> geometry_stddev{};  // 0 = held
+  std::array<bool, kNumRigGeometryParams> geometry_refined{};
+  std::vector<double> initial_camera_params, camera_params, camera_stddev;
+  bool covariance_ok = false;
+
+  // A readable report: residuals, parameters with standard deviations.
+  std::string FullReport() const;
+  // The estimated geometry as a rig.yaml "geometry:" fragment to paste.
+  std::string GeometryYamlFragment() const;
+};
+
+// Adjusts `reconstruction` in place: points, the shared camera (all images
+// must share one) and every image's pose, which becomes the rig pose of the
+// view its name names ("t1_p05.png" -> tilt 1, pan 5). `rig` gives the
+// starting parameters and the view plan. Images that are not rig views or
+// have no observations are excluded (listed in the summary). Throws Error
+// for bad options or when nothing can be adjusted.
+RigBundleAdjustmentSummary RigBundleAdjust(
+    const RigModel& rig, const RigBundleAdjustmentOptions& options,
+    Reconstruction* reconstruction);
+
+}  // namespace ento3d

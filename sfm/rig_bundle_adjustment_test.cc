@@ -1,0 +1,148 @@
+#include "sfm/rig_bundle_adjustment.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/rig_config_io.h"
+#include "sfm/synthetic_tracks.h"
+
+namespace ento3d {
+namespace {
+
+// The observed scene as the refinement starts it: nominal poses and camera,
+// points off by a fraction of a millimetre.
+Reconstruction StartFromNominal(const Reconstruction& observed,
+                                const RigModel& nominal, unsigned seed) {
+  Reconstruction start = observed;
+  start.camera(1) = nominal.MakeCamera();
+  for (auto& [id, image] : start.images())
+    image.cam_from_world = nominal.CamFromWorld(nominal.views()[id - 1]);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 0.2);
+  for (const auto& [pid, point] : observed.points3D()) {
+    start.point3D(pid).xyz +=
+        Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+  }
+  return start;
+}
+
+struct PoseErrors {
+  double max_rotation_deg = 0, max_centre_mm = 0, mean_rotation_deg = 0,
+         mean_centre_mm = 0;
+};
+
+PoseErrors Compare(const Reconstruction& estimate,
+                   const Reconstruction& truth) {
+  PoseErrors e;
+  for (const auto& [id, image] : truth.images()) {
+    const Rigid3& est = estimate.image(id).cam_from_world;
+    const double r =
+        RotationDistanceDeg(est.rotation, image.cam_from_world.rotation);
+    const double c = (est.Centre() - image.cam_from_world.Centre()).norm();
+    e.max_rotation_deg = std::max(e.max_rotation_deg, r);
+    e.max_centre_mm = std::max(e.max_centre_mm, c);
+    e.mean_rotation_deg += r / truth.images().size();
+    e.mean_centre_mm += c / truth.images().size();
+  }
+  return e;
+}
+
+TEST(RigBundleAdjustment, RecoversThePerturbedRig) {
+  const RigModel nominal(testing::SmallRig());
+  const RigModel truth(testing::PerturbedRig(testing::SmallRig()));
+  const Reconstruction observed =
+      testing::MakeObservedScene(truth, 800, 0.3, 1);
+  Reconstruction estimate = StartFromNominal(observed, nominal, 2);
+  const PoseErrors before = Compare(estimate, observed);
+  EXPECT_GT(before.mean_rotation_deg, 0.5);
+
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &estimate);
+  const PoseErrors after = Compare(estimate, observed);
+  EXPECT_LT(after.max_rotation_deg, 0.02) << summary.FullReport();
+  EXPECT_LT(after.max_centre_mm, 0.02) << summary.FullReport();
+  EXPECT_LT(summary.report.after.mean_px, 0.5);
+  EXPECT_GT(summary.report.before.mean_px, 5.0);
+
+  // Each estimated parameter lies within 3 standard deviations of the truth.
+  ASSERT_TRUE(summary.covariance_ok);
+  const auto true_params = PackRigGeometry(truth.config().geometry);
+  const auto estimated = PackRigGeometry(summary.geometry);
+  int refined = 0;
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    if (!summary.geometry_refined[i]) continue;
+    ++refined;
+    EXPECT_GT(summary.geometry_stddev[i], 0) << RigGeometryParamName(i);
+    EXPECT_LT(std::abs(estimated[i] - true_params[i]),
+              3 * summary.geometry_stddev[i] + 1e-9)
+        << RigGeometryParamName(i) << ": " << estimated[i] << " vs "
+        << true_params[i] << " +- " << summary.geometry_stddev[i];
+  }
+  EXPECT_EQ(refined, 7);
+  EXPECT_NEAR(summary.camera_params[0], truth.MakeCamera().params[0],
+              3 * summary.camera_stddev[0] + 1e-9);
+  // The fragment is a valid rig.yaml geometry section with the estimate.
+  const RigConfig pasted = ParseRigConfig(summary.GeometryYamlFragment(), "fragment");
+  EXPECT_NEAR(pasted.geometry.pan_axis_tilt_deg.x(), summary.geometry.pan_axis_tilt_deg.x(), 1e-6);
+  EXPECT_NEAR(pasted.geometry.camera_rotation_deg.z(), summary.geometry.camera_rotation_deg.z(), 1e-6);
+}
+
+TEST(RigBundleAdjustment, EquivalentParametersStillGiveTruePoses) {
+  // A tilt zero offset and a camera offset are absorbed into the pan-axis
+  // tilt and offset: the parameters differ from the truth, the poses do not.
+  const RigModel nominal(testing::SmallRig());
+  const RigModel truth(testing::PerturbedRig(testing::SmallRig(), true));
+  const Reconstruction observed =
+      testing::MakeObservedScene(truth, 600, 0.3, 11);
+  Reconstruction estimate = StartFromNominal(observed, nominal, 12);
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &estimate);
+  const PoseErrors after = Compare(estimate, observed);
+  EXPECT_LT(after.max_rotation_deg, 0.05) << summary.FullReport();
+  EXPECT_LT(after.max_centre_mm, 0.05) << summary.FullReport();
+}
+
+TEST(RigBundleAdjustment, PerViewCorrectionsAbsorbUnmodelledErrors) {
+  const RigModel nominal(testing::SmallRig());
+  const RigModel truth(testing::PerturbedRig(testing::SmallRig(), true));
+  Reconstruction observed = testing::MakeObservedScene(truth, 500, 0.3, 3);
+  RigBundleAdjustmentOptions options;
+  options.per_view_rotation_sigma_deg = 0.05;
+  options.per_view_position_sigma_mm = 0.05;
+  Reconstruction estimate = StartFromNominal(observed, nominal, 4);
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, options, &estimate);
+  EXPECT_LT(Compare(estimate, observed).max_rotation_deg, 0.03)
+      << summary.FullReport();
+}
+
+TEST(RigBundleAdjustment,
+     ExcludesViewsWithoutObservationsAndRejectsBadOptions) {
+  const RigModel nominal(testing::SmallRig());
+  Reconstruction observed = testing::MakeObservedScene(nominal, 400, 0.2, 5);
+  // Drop every observation of the first image.
+  std::vector<point3D_t> to_delete;
+  for (const auto& [pid, point] : observed.points3D()) {
+    for (const TrackElement& e : point.track) {
+      if (e.image_id == 1) to_delete.push_back(pid);
+    }
+  }
+  for (point3D_t pid : to_delete) observed.DeletePoint3D(pid);
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &observed);
+  ASSERT_FALSE(summary.report.excluded_views.empty());
+  EXPECT_NE(summary.report.excluded_views[0].find("t0_p00.png"),
+            std::string::npos);
+
+  RigBundleAdjustmentOptions bad;
+  bad.loss = "square";
+  EXPECT_THROW(RigBundleAdjust(nominal, bad, &observed), OptionError);
+  Reconstruction empty = nominal.MakeReconstruction(0);
+  EXPECT_THROW(RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &empty),
+               Error);
+}
+
+}  // namespace
+}  // namespace ento3d

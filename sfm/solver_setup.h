@@ -1,0 +1,32 @@
+// Small helpers shared by the adjustments: loss functions, solver options
+// and the summary fields Ceres fills.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+#include "core/camera.h"
+
+namespace ento3d {
+
+// "cauchy", "huber" or "none" (nullptr); throws OptionError otherwise.
+ceres::LossFunction* MakeLoss(const std::string& name, double scale);
+bool IsKnownLoss(const std::string& name);
+
+// Levenberg-Marquardt with a Schur complement (points eliminated first).
+ceres::Solver::Options MakeSolverOptions(int max_iterations, int num_threads);
+
+// Indices of the camera parameters that stay fixed.
+std::vector<int> FixedCameraParams(const Camera& camera, bool refine_focal,
+                                   bool refine_principal_point,
+                                   bool refine_extra);
+
+// Sets a SubsetManifold for the fixed indices, or makes the block constant
+// when all are fixed.
+void HoldParameters(ceres::Problem* problem, double* block, int size,
+                    const std::vector<int>& fixed);
+
+}  // namespace ento3d
