@@ -34,19 +34,21 @@ void BM_DenseDaisy(benchmark::State& state) {
     // An ellipse covering `share` of the frame.
     const double scale = std::sqrt(share * 4.0 / M_PI);
     cv::ellipse(mask, cv::Point(width / 2, height / 2),
-                cv::Size(static_cast<int>(scale * width / 2), static_cast<int>(scale * height / 2)),
+                cv::Size(static_cast<int>(scale * width / 2),
+                         static_cast<int>(scale * height / 2)),
                 0, 0, 360, cv::Scalar(255), -1);
   }
   const DaisyOptions options;
   size_t bytes = 0;
   for (auto _ : state) {
-    const DenseDaisy dense = ComputeDenseDaisy(gray, mask, cv::Rect(0, 0, width, height), options);
+    const DenseDaisy dense =
+        ComputeDenseDaisy(gray, mask, cv::Rect(0, 0, width, height), options);
     bytes = dense.MemoryBytes();
     benchmark::DoNotOptimize(dense.data.data());
   }
   const double megapixels = width * static_cast<double>(height) / 1e6;
-  state.counters["MP_per_s"] =
-      benchmark::Counter(megapixels, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MP_per_s"] = benchmark::Counter(
+      megapixels, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["MB_out"] = bytes / 1e6;
   state.counters["cores"] = std::thread::hardware_concurrency();
 }

@@ -13,5 +13,6 @@ void AddSynthCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddColmapCommands(CLI::App& app);
 void AddDensifyCommand(CLI::App& app);
+void AddMeshCommands(CLI::App& app);
 
 }  // namespace ento3d::cli

@@ -1,5 +1,6 @@
 #include "core/ply_io.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -161,8 +162,16 @@ class BodyReader {
 
   double Read(PlyType type, const std::string& where) {
     if (ascii_) {
-      double value;
-      if (!(in_ >> value)) Short(where);
+      // Read a token and parse it with strtod, which (unlike operator>>)
+      // accepts "nan" and "inf" as other programs write them.
+      std::string token;
+      if (!(in_ >> token)) Short(where);
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0') {
+        throw FormatError(
+            StrCat(file_, ": '", token, "' is not a number, at ", where));
+      }
       return value;
     }
     unsigned char bytes[8];

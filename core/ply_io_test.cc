@@ -1,5 +1,6 @@
 #include "core/ply_io.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -82,6 +83,27 @@ TEST(PlyIo, ReadsForeignFilesWithDoublesQuadsAndExtraElements) {
   ASSERT_EQ(mesh.faces.size(), 2u);
   EXPECT_NEAR(mesh.SurfaceArea(), 1.0, 1e-9);
   EXPECT_TRUE(mesh.colors.empty());
+}
+
+TEST(PlyIo, AsciiReadsNanAndRejectsJunk) {
+  const auto dir = testing::FreshTempDir("ply_nan");
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  WriteFileAtomically(dir / "nan.ply", header + "0 nan 1\n2 3 inf\n");
+  const PointCloud cloud = ReadPlyPointCloud(dir / "nan.ply");
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_TRUE(std::isnan(cloud.points[0].y()));
+  EXPECT_TRUE(std::isinf(cloud.points[1].z()));
+  WriteFileAtomically(dir / "junk.ply", header + "0 zero 1\n2 3 4\n");
+  try {
+    ReadPlyPointCloud(dir / "junk.ply");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("'zero' is not a number"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PlyIo, ShortBodyIsAnErrorNamingTheFile) {

@@ -1,5 +1,6 @@
 #include "core/rig_config_io.h"
 
+#include <charconv>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -146,11 +147,19 @@ void ReadUncertainty(SectionReader& r, RigUncertainty* u) {
   r.Scalar("position_mm", &u->position_mm);
 }
 
+// The shortest text that reads back as exactly this double ("0.00822", not
+// "0.0082199999999999999"), so that rig.yaml round trips are exact.
+std::string Num(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string List(const std::vector<double>& values) {
   std::ostringstream out;
   out << "[";
   for (size_t i = 0; i < values.size(); ++i)
-    out << (i ? ", " : "") << values[i];
+    out << (i ? ", " : "") << Num(values[i]);
   out << "]";
   return out.str();
 }
@@ -210,7 +219,6 @@ std::string RigConfigToYaml(const RigConfig& config) {
   const RigGeometry& g = config.geometry;
   const RigAcquisition& a = config.acquisition;
   std::ostringstream out;
-  out.precision(10);
   out << "# ento3d rig description. Every key is optional; the defaults are "
          "the\n"
          "# reference rig (Canon 70D, 65 mm macro, 3 tilts x 20 pans).\n"
@@ -221,22 +229,22 @@ std::string RigConfigToYaml(const RigConfig& config) {
       << "  model: " << c.model << "  # COLMAP camera model\n"
       << "  width: " << c.width << "  # pixels\n"
       << "  height: " << c.height << "\n"
-      << "  focal_length_mm: " << c.focal_length_mm << "\n"
-      << "  pixel_size_mm: " << c.pixel_size_mm
+      << "  focal_length_mm: " << Num(c.focal_length_mm) << "\n"
+      << "  pixel_size_mm: " << Num(c.pixel_size_mm)
       << "  # pixel pitch at this resolution\n"
       << "  principal_point_offset_px: " << List(c.principal_point_offset_px)
       << "  # from the image centre\n"
       << "  distortion: " << List(c.distortion)
       << "  # model parameters after f, cx, cy; [] = none\n"
       << "geometry:\n"
-      << "  distance_mm: " << g.distance_mm
+      << "  distance_mm: " << Num(g.distance_mm)
       << "  # rotation centre to camera centre at slice 0\n"
-      << "  tilt_zero_offset_deg: " << g.tilt_zero_offset_deg
+      << "  tilt_zero_offset_deg: " << Num(g.tilt_zero_offset_deg)
       << "  # true tilt = tilt_scale * commanded + offset\n"
-      << "  tilt_scale: " << g.tilt_scale << "\n"
-      << "  pan_zero_offset_deg: " << g.pan_zero_offset_deg
+      << "  tilt_scale: " << Num(g.tilt_scale) << "\n"
+      << "  pan_zero_offset_deg: " << Num(g.pan_zero_offset_deg)
       << "  # true pan = pan_scale * commanded + offset\n"
-      << "  pan_scale: " << g.pan_scale << "\n"
+      << "  pan_scale: " << Num(g.pan_scale) << "\n"
       << "  pan_axis_tilt_deg: " << List(g.pan_axis_tilt_deg)
       << "  # pan axis tilt about the tilt stage's x, y\n"
       << "  pan_axis_offset_mm: " << List(g.pan_axis_offset_mm)
@@ -245,21 +253,21 @@ std::string RigConfigToYaml(const RigConfig& config) {
       << "  # camera mount error about its x, y, z\n"
       << "  camera_offset_mm: " << List(g.camera_offset_mm)
       << "  # camera centre offset along its x, y\n"
-      << "  rail_step_mm: " << g.rail_step_mm
+      << "  rail_step_mm: " << Num(g.rail_step_mm)
       << "  # camera travel per focus slice\n"
       << "  rail_direction_deg: " << List(g.rail_direction_deg)
       << "  # rail deviation from the optical axis\n"
       << "acquisition:\n"
       << "  tilts_deg: " << List(a.tilts_deg) << "\n"
-      << "  first_pan_deg: " << a.first_pan_deg << "\n"
-      << "  pan_step_deg: " << a.pan_step_deg << "\n"
+      << "  first_pan_deg: " << Num(a.first_pan_deg) << "\n"
+      << "  pan_step_deg: " << Num(a.pan_step_deg) << "\n"
       << "  pan_count: " << a.pan_count << "\n"
       << "  focus_slices: " << a.focus_slices << "  # slices per view\n"
       << "  reference_slice: " << a.reference_slice
       << "  # slice the fused images are registered to\n"
       << "uncertainty:  # one standard deviation of the a-priori poses\n"
-      << "  rotation_deg: " << config.uncertainty.rotation_deg << "\n"
-      << "  position_mm: " << config.uncertainty.position_mm << "\n";
+      << "  rotation_deg: " << Num(config.uncertainty.rotation_deg) << "\n"
+      << "  position_mm: " << Num(config.uncertainty.position_mm) << "\n";
   return out.str();
 }
 

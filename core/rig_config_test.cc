@@ -67,7 +67,13 @@ TEST(RigConfig, WrittenYamlReadsBackIdentically) {
   config.geometry.camera_rotation_deg = Eigen::Vector3d(0.25, -0.5, 0.125);
   config.geometry.distance_mm = 87.125;
   config.acquisition.tilts_deg = {-40, 10};
+  config.camera.focal_length_mm = 65.0 * 1.01;  // not short in decimal
+  config.geometry.pan_axis_tilt_deg = Eigen::Vector2d(0.1 + 0.2, 1.0 / 3.0);
   const RigConfig back = ParseRigConfig(RigConfigToYaml(config), "rig.yaml");
+  EXPECT_EQ(back.camera.focal_length_mm, config.camera.focal_length_mm);
+  EXPECT_EQ(back.geometry.pan_axis_tilt_deg, config.geometry.pan_axis_tilt_deg);
+  EXPECT_NE(RigConfigToYaml(config).find("pixel_size_mm: 0.00822 "),
+            std::string::npos);
   EXPECT_EQ(RigConfigToYaml(back), RigConfigToYaml(config));
   EXPECT_EQ(back.camera.distortion, config.camera.distortion);
   EXPECT_EQ(PackRigGeometry(back.geometry), PackRigGeometry(config.geometry));

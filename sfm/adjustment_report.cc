@@ -61,4 +61,12 @@ std::vector<ViewResidual> PerViewResiduals(const Reconstruction& reconstruction,
   return views;
 }
 
+void FinishAdjustmentReport(double flag_factor, Reconstruction* reconstruction,
+                            AdjustmentReport* report) {
+  reconstruction->UpdateReprojectionErrors();
+  report->after = ComputeResidualStats(*reconstruction);
+  report->views =
+      PerViewResiduals(*reconstruction, flag_factor, &report->flagged_views);
+}
+
 }  // namespace ento3d

@@ -43,4 +43,9 @@ struct AdjustmentReport {
   std::vector<std::string> excluded_views;  // not adjusted, with the reason
 };
 
+// Fills `after`, `views` and `flagged_views` once the adjusted values are
+// written back (recomputes every point's error first).
+void FinishAdjustmentReport(double flag_factor, Reconstruction* reconstruction,
+                            AdjustmentReport* report);
+
 }  // namespace ento3d

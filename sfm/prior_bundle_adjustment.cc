@@ -1,6 +1,5 @@
 #include "sfm/prior_bundle_adjustment.h"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -119,17 +118,8 @@ PriorBundleAdjustmentSummary PriorBundleAdjust(
                                      options.refine_principal_point,
                                      options.refine_extra_params));
   }
-  report.residual_blocks = problem.NumResidualBlocks();
-
-  const auto start = std::chrono::steady_clock::now();
-  ceres::Solver::Summary solver_summary;
-  ceres::Solve(MakeSolverOptions(options.max_iterations, options.num_threads),
-               &problem, &solver_summary);
-  report.solve_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  report.iterations = static_cast<int>(solver_summary.iterations.size());
-  report.termination = solver_summary.BriefReport();
+  SolveAndRecord(options.max_iterations, options.num_threads, &problem,
+                 &report);
 
   for (const auto& [id, pose] : poses) {
     Image& image = reconstruction->image(id);
@@ -144,10 +134,7 @@ PriorBundleAdjustmentSummary PriorBundleAdjust(
                              prior->second.rotation),
          (image.cam_from_world.Centre() - prior->second.Centre()).norm()});
   }
-  reconstruction->UpdateReprojectionErrors();
-  report.after = ComputeResidualStats(*reconstruction);
-  report.views = PerViewResiduals(*reconstruction, options.flag_factor,
-                                  &report.flagged_views);
+  FinishAdjustmentReport(options.flag_factor, reconstruction, &report);
   return summary;
 }
 

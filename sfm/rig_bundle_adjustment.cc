@@ -1,6 +1,5 @@
 #include "sfm/rig_bundle_adjustment.h"
 
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -171,17 +170,8 @@ RigBundleAdjustmentSummary RigBundleAdjust(
       options.refine_extra_params);
   HoldParameters(&problem, camera.params.data(),
                  static_cast<int>(camera.params.size()), fixed_camera);
-  report.residual_blocks = problem.NumResidualBlocks();
-
-  const auto start = std::chrono::steady_clock::now();
-  ceres::Solver::Summary solver_summary;
-  ceres::Solve(MakeSolverOptions(options.max_iterations, options.num_threads),
-               &problem, &solver_summary);
-  report.solve_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  report.iterations = static_cast<int>(solver_summary.iterations.size());
-  report.termination = solver_summary.BriefReport();
+  const bool usable = SolveAndRecord(options.max_iterations,
+                                     options.num_threads, &problem, &report);
 
   for (int i = 0; i < kNumRigGeometryParams; ++i) {
     summary.geometry_refined[i] =
@@ -189,7 +179,7 @@ RigBundleAdjustmentSummary RigBundleAdjust(
         fixed_geometry.end();
   }
   summary.camera_stddev.assign(camera.params.size(), 0.0);
-  if (options.compute_covariance && solver_summary.IsSolutionUsable()) {
+  if (options.compute_covariance && usable) {
     ceres::Covariance::Options cov_options;
     cov_options.num_threads = options.num_threads;
     cov_options.algorithm_type = ceres::SPARSE_QR;
@@ -234,10 +224,7 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   }
   summary.geometry = adjusted.geometry;
   summary.camera_params = camera.params;
-  reconstruction->UpdateReprojectionErrors();
-  report.after = ComputeResidualStats(*reconstruction);
-  report.views = PerViewResiduals(*reconstruction, options.flag_factor,
-                                  &report.flagged_views);
+  FinishAdjustmentReport(options.flag_factor, reconstruction, &report);
   return summary;
 }
 

@@ -84,9 +84,12 @@ TEST(RigBundleAdjustment, RecoversThePerturbedRig) {
   EXPECT_NEAR(summary.camera_params[0], truth.MakeCamera().params[0],
               3 * summary.camera_stddev[0] + 1e-9);
   // The fragment is a valid rig.yaml geometry section with the estimate.
-  const RigConfig pasted = ParseRigConfig(summary.GeometryYamlFragment(), "fragment");
-  EXPECT_NEAR(pasted.geometry.pan_axis_tilt_deg.x(), summary.geometry.pan_axis_tilt_deg.x(), 1e-6);
-  EXPECT_NEAR(pasted.geometry.camera_rotation_deg.z(), summary.geometry.camera_rotation_deg.z(), 1e-6);
+  const RigConfig pasted =
+      ParseRigConfig(summary.GeometryYamlFragment(), "fragment");
+  EXPECT_NEAR(pasted.geometry.pan_axis_tilt_deg.x(),
+              summary.geometry.pan_axis_tilt_deg.x(), 1e-6);
+  EXPECT_NEAR(pasted.geometry.camera_rotation_deg.z(),
+              summary.geometry.camera_rotation_deg.z(), 1e-6);
 }
 
 TEST(RigBundleAdjustment, EquivalentParametersStillGiveTruePoses) {

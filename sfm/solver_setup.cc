@@ -1,5 +1,7 @@
 #include "sfm/solver_setup.h"
 
+#include <chrono>
+
 #include "core/error.h"
 
 namespace ento3d {
@@ -56,6 +58,21 @@ void HoldParameters(ceres::Problem* problem, double* block, int size,
   } else if (!fixed.empty()) {
     problem->SetManifold(block, new ceres::SubsetManifold(size, fixed));
   }
+}
+
+bool SolveAndRecord(int max_iterations, int num_threads,
+                    ceres::Problem* problem, AdjustmentReport* report) {
+  report->residual_blocks = problem->NumResidualBlocks();
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Solver::Summary summary;
+  ceres::Solve(MakeSolverOptions(max_iterations, num_threads), problem,
+               &summary);
+  report->solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  report->iterations = static_cast<int>(summary.iterations.size());
+  report->termination = summary.BriefReport();
+  return summary.IsSolutionUsable();
 }
 
 }  // namespace ento3d

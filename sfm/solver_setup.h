@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 
 #include "core/camera.h"
+#include "sfm/adjustment_report.h"
 
 namespace ento3d {
 
@@ -28,5 +29,10 @@ std::vector<int> FixedCameraParams(const Camera& camera, bool refine_focal,
 // when all are fixed.
 void HoldParameters(ceres::Problem* problem, double* block, int size,
                     const std::vector<int>& fixed);
+
+// Solves and records iterations, termination and time in `report`.
+// Returns whether the solution is usable.
+bool SolveAndRecord(int max_iterations, int num_threads,
+                    ceres::Problem* problem, AdjustmentReport* report);
 
 }  // namespace ento3d

@@ -1,15 +1,17 @@
 #include "synth/render_view.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/rig_model.h"
+#include "synth/mesh_distance.h"
 #include "synth/scene_rig.h"
-#include "synth/test_mesh_distance.h"
 
 namespace ento3d {
 namespace {
@@ -47,8 +49,8 @@ struct DepthCheck {
 // Back-projects every specimen pixel's depth through the pose and camera and
 // measures its distance to the mesh and the reprojection of the foot point.
 DepthCheck CheckDepth(const RenderedView& view, const Camera& camera,
-                      const Rigid3& cam_from_world,
-                      const testing::MeshDistance& mesh, double max_mm) {
+                      const Rigid3& cam_from_world, const TriangleBvh& mesh,
+                      double max_mm) {
   const Rigid3 world_from_cam = cam_from_world.Inverse();
   std::vector<double> distances, reprojections;
   DepthCheck check;
@@ -59,8 +61,11 @@ DepthCheck CheckDepth(const RenderedView& view, const Camera& camera,
       const Eigen::Vector2d pixel(x + 0.5, y + 0.5);
       const Eigen::Vector3d point =
           world_from_cam * (depth * camera.RayFromPixel(pixel));
-      Eigen::Vector3d foot;
-      const double d = mesh.Distance(point, max_mm, &foot);
+      const MeshHit hit = mesh.Closest(point);
+      const Eigen::Vector3d& foot = hit.closest_point;
+      const double d = hit.distance <= max_mm
+                           ? hit.distance
+                           : std::numeric_limits<double>::infinity();
       distances.push_back(d);
       Eigen::Vector2d xy(1e9, 1e9);
       if (std::isfinite(d)) camera.Project(cam_from_world * foot, &xy);
@@ -95,7 +100,7 @@ DepthCheck CheckDepth(const RenderedView& view, const Camera& camera,
 TEST(RenderViewTest, DepthBackProjectsOntoTheMesh) {
   const Scene& scene = SharedScene();
   const TriangleMesh mesh = scene.specimen.Mesh();
-  const testing::MeshDistance distance(mesh, 0.1);
+  const TriangleBvh distance(mesh);
   const RigModel rig(SmallRig(240, 180, 1.0));
   Camera camera = rig.MakeCamera();
   const double ground_px =
@@ -123,7 +128,7 @@ TEST(RenderViewTest, DepthBackProjectsOntoTheMesh) {
 TEST(RenderViewTest, DepthLandsOnTheMeshThroughDistortion) {
   const Scene& scene = SharedScene();
   const TriangleMesh mesh = scene.specimen.Mesh();
-  const testing::MeshDistance distance(mesh, 0.1);
+  const TriangleBvh distance(mesh);
   RigConfig config = SmallRig(200, 150, 0.5);
   config.camera.model = "OPENCV";
   config.camera.distortion = {-0.2, 0.05, 0.002, -0.001};

@@ -33,34 +33,44 @@ void ExpectCleanFailure(const std::vector<std::string>& args,
   }
 }
 
-std::filesystem::path WriteRig(const std::string& name, const std::string& yaml) {
+std::filesystem::path WriteRig(const std::string& name,
+                               const std::string& yaml) {
   const auto dir = testing::FreshTempDir("cli_rig_" + name);
   WriteFileAtomically(dir / "rig.yaml", yaml);
   return dir / "rig.yaml";
 }
 
 TEST(CliBadInput, MissingFile) {
-  ExpectCleanFailure({"rig", "/nonexistent/rig.yaml"}, {"/nonexistent/rig.yaml", "no such file"});
-  ExpectCleanFailure({"info", "/nonexistent/cloud.ply"}, {"/nonexistent/cloud.ply"});
+  ExpectCleanFailure({"rig", "/nonexistent/rig.yaml"},
+                     {"/nonexistent/rig.yaml", "no such file"});
+  ExpectCleanFailure({"info", "/nonexistent/cloud.ply"},
+                     {"/nonexistent/cloud.ply"});
 }
 
 TEST(CliBadInput, UnreadableFile) {
   // A folder where a file is expected cannot be read as one (even by root).
   const auto dir = testing::FreshTempDir("cli_unreadable");
   std::filesystem::create_directories(dir / "cloud.ply");
-  ExpectCleanFailure({"info", (dir / "cloud.ply").string()}, {"cloud.ply", "is a folder"});
-  ExpectCleanFailure({"rig", (dir / "cloud.ply").string()}, {"rig.yaml", "no such file"});
+  ExpectCleanFailure({"info", (dir / "cloud.ply").string()},
+                     {"cloud.ply", "is a folder"});
+  ExpectCleanFailure({"rig", (dir / "cloud.ply").string()},
+                     {"rig.yaml", "no such file"});
 }
 
 TEST(CliBadInput, MalformedRigYaml) {
-  ExpectCleanFailure({"rig", WriteRig("unknown", "geometry:\n  distanse_mm: 3\n").string()},
-                     {"rig.yaml:2", "unknown key 'distanse_mm'"});
-  ExpectCleanFailure({"rig", WriteRig("type", "camera:\n  width: 12.5.3\n").string()},
-                     {"rig.yaml:2", "camera.width", "whole number"});
-  ExpectCleanFailure({"rig", WriteRig("negative", "geometry:\n  distance_mm: -150\n").string()},
-                     {"rig.yaml", "geometry.distance_mm", "positive"});
-  ExpectCleanFailure({"rig", WriteRig("zero", "camera:\n  pixel_size_mm: 0\n").string()},
-                     {"rig.yaml", "camera.pixel_size_mm", "positive"});
+  ExpectCleanFailure(
+      {"rig", WriteRig("unknown", "geometry:\n  distanse_mm: 3\n").string()},
+      {"rig.yaml:2", "unknown key 'distanse_mm'"});
+  ExpectCleanFailure(
+      {"rig", WriteRig("type", "camera:\n  width: 12.5.3\n").string()},
+      {"rig.yaml:2", "camera.width", "whole number"});
+  ExpectCleanFailure(
+      {"rig",
+       WriteRig("negative", "geometry:\n  distance_mm: -150\n").string()},
+      {"rig.yaml", "geometry.distance_mm", "positive"});
+  ExpectCleanFailure(
+      {"rig", WriteRig("zero", "camera:\n  pixel_size_mm: 0\n").string()},
+      {"rig.yaml", "camera.pixel_size_mm", "positive"});
   ExpectCleanFailure({"rig", WriteRig("syntax", "camera: [oops\n").string()},
                      {"rig.yaml", "YAML syntax error"});
 }
@@ -73,7 +83,8 @@ TEST(CliBadInput, ShortPlyBody) {
   std::string bytes = ReadFileToString(dir / "full.ply");
   bytes.resize(bytes.size() - 7);
   WriteFileAtomically(dir / "short.ply", bytes);
-  ExpectCleanFailure({"info", (dir / "short.ply").string()}, {"short.ply", "body ends early"});
+  ExpectCleanFailure({"info", (dir / "short.ply").string()},
+                     {"short.ply", "body ends early"});
 }
 
 TEST(CliBadInput, UnknownSubcommandOrOption) {
@@ -115,10 +126,12 @@ TEST(Cli, HelpAndVersion) {
 }
 
 TEST(Cli, RigPrintsPlanAndPoses) {
-  const testing::CliResult result =
-      RunEnto3d({"rig", WriteRig("good", "geometry:\n  distance_mm: 100\n").string(), "--poses"});
+  const testing::CliResult result = RunEnto3d(
+      {"rig", WriteRig("good", "geometry:\n  distance_mm: 100\n").string(),
+       "--poses"});
   EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.out.find("60 = 3 tilts x 20 pans"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("60 = 3 tilts x 20 pans"), std::string::npos)
+      << result.out;
   EXPECT_NE(result.out.find("t2_p19"), std::string::npos);
 }
 

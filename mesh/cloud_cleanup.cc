@@ -1,0 +1,251 @@
+// Cloud clean-up with PCL filters and OpenMP normal estimation.
+#include "mesh/cloud_cleanup.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/filters/radius_outlier_removal.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/pcl_config.h>
+#include <pcl/point_types.h>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "mesh/normal_orientation.h"
+
+namespace ento3d {
+namespace {
+
+using PclPoint = pcl::PointXYZRGBNormal;
+using PclCloud = pcl::PointCloud<PclPoint>;
+
+constexpr size_t kMinPoints = 10;
+
+PclCloud::Ptr ToPcl(const PointCloud& cloud, size_t* invalid) {
+  PclCloud::Ptr out(new PclCloud);
+  out->points.reserve(cloud.size());
+  *invalid = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.points[i].allFinite()) {
+      ++*invalid;
+      continue;
+    }
+    PclPoint p;
+    p.getVector3fMap() = cloud.points[i];
+    if (cloud.HasNormals() && cloud.normals[i].allFinite()) {
+      p.getNormalVector3fMap() = cloud.normals[i];
+    } else {
+      p.getNormalVector3fMap().setZero();
+    }
+    if (cloud.HasColors()) {
+      p.r = cloud.colors[i][0];
+      p.g = cloud.colors[i][1];
+      p.b = cloud.colors[i][2];
+    } else {
+      p.r = p.g = p.b = 0;
+    }
+    p.a = 255;
+    out->points.push_back(p);
+  }
+  out->width = static_cast<uint32_t>(out->points.size());
+  out->height = 1;
+  out->is_dense = true;
+  return out;
+}
+
+PointCloud FromPcl(const PclCloud& cloud, bool colors) {
+  PointCloud out;
+  out.points.reserve(cloud.size());
+  out.normals.reserve(cloud.size());
+  for (const PclPoint& p : cloud.points) {
+    out.points.push_back(p.getVector3fMap());
+    out.normals.push_back(p.getNormalVector3fMap());
+    if (colors) out.colors.emplace_back(p.r, p.g, p.b);
+  }
+  return out;
+}
+
+template <typename Filter>
+PclCloud::Ptr Apply(Filter* filter, const PclCloud::Ptr& input) {
+  PclCloud::Ptr output(new PclCloud);
+  filter->setInputCloud(input);
+  filter->filter(*output);
+  return output;
+}
+
+// Normals from PCA of the k nearest neighbours (PCL, OpenMP). Points
+// without a valid normal (too few neighbours) are dropped.
+PclCloud::Ptr EstimateNormals(const PclCloud::Ptr& cloud, int k, int threads) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*cloud, *xyz);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setNumberOfThreads(threads);
+  estimation.setInputCloud(xyz);
+  estimation.setKSearch(k);
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+  PclCloud::Ptr out(new PclCloud);
+  out->points.reserve(cloud->size());
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    const Eigen::Vector3f n = normals.points[i].getNormalVector3fMap();
+    if (!n.allFinite() || n.squaredNorm() < 0.5f) continue;
+    PclPoint p = cloud->points[i];
+    p.getNormalVector3fMap() = n;
+    out->points.push_back(p);
+  }
+  out->width = static_cast<uint32_t>(out->points.size());
+  out->height = 1;
+  return out;
+}
+
+void OrientTowardCameras(const std::vector<Eigen::Vector3d>& centres,
+                         PointCloud* cloud) {
+#pragma omp parallel for
+  for (long i = 0; i < static_cast<long>(cloud->size()); ++i) {
+    const Eigen::Vector3d p = cloud->points[i].cast<double>();
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d toward = Eigen::Vector3d::UnitZ();
+    for (const Eigen::Vector3d& c : centres) {
+      const double d = (c - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        toward = c - p;
+      }
+    }
+    if (cloud->normals[i].cast<double>().dot(toward) < 0.0)
+      cloud->normals[i] = -cloud->normals[i];
+  }
+}
+
+}  // namespace
+
+std::string internal::PclVersion() { return PCL_VERSION_PRETTY; }
+
+bool CloudCleanupOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    *error = "CloudCleanupOptions::" + what;
+    return false;
+  };
+  if (!(voxel_size_mm >= 0.0) || !std::isfinite(voxel_size_mm))
+    return fail(StrCat("voxel_size_mm = ", voxel_size_mm, ": must be >= 0"));
+  if (statistical_k < 0)
+    return fail(StrCat("statistical_k = ", statistical_k, ": must be >= 0"));
+  if (!(statistical_std_ratio > 0.0))
+    return fail(StrCat("statistical_std_ratio = ", statistical_std_ratio,
+                       ": must be > 0"));
+  if (!(radius_mm >= 0.0))
+    return fail(StrCat("radius_mm = ", radius_mm, ": must be >= 0"));
+  if (radius_min_neighbours < 1)
+    return fail(StrCat("radius_min_neighbours = ", radius_min_neighbours,
+                       ": must be >= 1"));
+  if (normal_k < 3)
+    return fail(StrCat("normal_k = ", normal_k, ": must be >= 3"));
+  if (orientation_k < 2)
+    return fail(StrCat("orientation_k = ", orientation_k, ": must be >= 2"));
+  if (num_threads < 0)
+    return fail(StrCat("num_threads = ", num_threads, ": must be >= 0"));
+  return true;
+}
+
+std::string CloudCleanupSummary::Report() const {
+  return StrCat("clean-up: ", input_points, " points -> ", output_points, " (",
+                removed_invalid, " non-finite, ", removed_statistical,
+                " statistical and ", removed_radius,
+                " radius outliers removed, voxel -> ", after_voxel, ", ",
+                unoriented_points, " without a usable normal); normals ",
+                normals_estimated ? "estimated" : "from input",
+                ", oriented by ", orientation, " (", FormatDuration(seconds),
+                ")");
+}
+
+PointCloud CleanCloud(const PointCloud& cloud,
+                      const CloudCleanupOptions& options,
+                      const std::vector<Eigen::Vector3d>& camera_centres,
+                      CloudCleanupSummary* summary, const std::string& source) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  Require(!cloud.empty(), source,
+          ": is empty; densify first (ento3d densify) or check the file");
+  Require(cloud.IsConsistent(), source,
+          ": normals, colours or labels do not have one entry per point");
+  CloudCleanupSummary s;
+  s.input_points = cloud.size();
+  PclCloud::Ptr pcl_cloud = ToPcl(cloud, &s.removed_invalid);
+  Require(pcl_cloud->size() >= kMinPoints, source, ": has ", pcl_cloud->size(),
+          " points with finite coordinates (", s.removed_invalid,
+          " NaN/infinite removed); at least ", kMinPoints, " are needed");
+  if (options.statistical_k > 0 &&
+      pcl_cloud->size() > size_t(options.statistical_k)) {
+    pcl::StatisticalOutlierRemoval<PclPoint> sor;
+    sor.setMeanK(options.statistical_k);
+    sor.setStddevMulThresh(options.statistical_std_ratio);
+    const size_t before = pcl_cloud->size();
+    pcl_cloud = Apply(&sor, pcl_cloud);
+    s.removed_statistical = before - pcl_cloud->size();
+  }
+  if (options.radius_mm > 0.0) {
+    pcl::RadiusOutlierRemoval<PclPoint> ror;
+    ror.setRadiusSearch(options.radius_mm);
+    ror.setMinNeighborsInRadius(options.radius_min_neighbours);
+    const size_t before = pcl_cloud->size();
+    pcl_cloud = Apply(&ror, pcl_cloud);
+    s.removed_radius = before - pcl_cloud->size();
+  }
+  // Outliers go first: after down-sampling, every isolated outlier keeps
+  // its own voxel while the surface shrinks to one point per voxel, so 1% of
+  // outliers in a dense cloud become a third of the points.
+  if (options.voxel_size_mm > 0.0) {
+    pcl::VoxelGrid<PclPoint> voxel;
+    const float leaf = static_cast<float>(options.voxel_size_mm);
+    voxel.setLeafSize(leaf, leaf, leaf);
+    pcl_cloud = Apply(&voxel, pcl_cloud);
+  }
+  s.after_voxel = pcl_cloud->size();
+  Require(pcl_cloud->size() >= kMinPoints, source, ": only ", pcl_cloud->size(),
+          " points are left after outlier removal; loosen the clean-up "
+          "options (statistical_std_ratio, radius_mm)");
+  s.normals_estimated = !cloud.HasNormals() || options.recompute_normals;
+  if (s.normals_estimated) {
+    pcl_cloud =
+        EstimateNormals(pcl_cloud, options.normal_k, options.num_threads);
+  }
+  PointCloud out = FromPcl(*pcl_cloud, cloud.HasColors());
+  if (s.normals_estimated) {
+    if (!camera_centres.empty()) {
+      OrientTowardCameras(camera_centres, &out);
+      s.orientation = "cameras";
+    } else {
+      s.unoriented_points = OrientNormalsMst(&out, options.orientation_k);
+      s.orientation = "mst";
+    }
+  } else {
+    // Averaging in voxels shortens normals; points whose normals cancel
+    // carry no direction and are dropped.
+    PointCloud kept;
+    for (size_t i = 0; i < out.size(); ++i) {
+      const float length = out.normals[i].norm();
+      if (!(length > 1e-3f)) continue;
+      kept.points.push_back(out.points[i]);
+      kept.normals.push_back(out.normals[i] / length);
+      if (out.HasColors()) kept.colors.push_back(out.colors[i]);
+    }
+    s.unoriented_points = out.size() - kept.size();
+    out = std::move(kept);
+    s.orientation = "input";
+  }
+  Require(out.size() >= kMinPoints, source, ": only ", out.size(),
+          " points have a usable normal; the cloud is too sparse for k = ",
+          options.normal_k, " neighbours");
+  s.output_points = out.size();
+  s.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  if (summary) *summary = s;
+  return out;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,261 @@
+#include "mesh/mesh_pipeline.h"
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/logging.h"
+#include "core/ply_io.h"
+#include "core/progress.h"
+#include "core/version.h"
+#include "mesh/glb_io.h"
+#include "mesh/mesh_export.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace ento3d {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+PointCloud MeshAsCloud(const TriangleMesh& mesh) {
+  PointCloud cloud;
+  cloud.points = mesh.vertices;
+  cloud.colors = mesh.colors;
+  return cloud;
+}
+
+// The web version: decimated until its GLB fits the budget; colours follow
+// the nearest full-resolution vertex.
+TriangleMesh WebMesh(const TriangleMesh& mesh, size_t budget,
+                     MeshSimplifySummary* summary) {
+  TriangleMesh web = mesh;
+  size_t target = WebFaceBudget(mesh, budget);
+  if (target >= mesh.faces.size()) return web;
+  MeshSimplifyOptions options;
+  options.target_faces = target;
+  web = SimplifyMesh(mesh, options, summary, "the web mesh");
+  web.normals = ComputeVertexNormals(web);
+  if (mesh.colors.size() == mesh.vertices.size()) {
+    VertexColourSummary ignored;
+    ColourFromCloud(MeshAsCloud(mesh), &web, &ignored);
+  }
+  return web;
+}
+
+json SummaryJson(const MeshPipelineSummary& s) {
+  return {{"cleanup",
+           {{"input_points", s.cleanup.input_points},
+            {"removed_invalid", s.cleanup.removed_invalid},
+            {"after_voxel", s.cleanup.after_voxel},
+            {"removed_statistical", s.cleanup.removed_statistical},
+            {"removed_radius", s.cleanup.removed_radius},
+            {"output_points", s.cleanup.output_points},
+            {"normals_estimated", s.cleanup.normals_estimated},
+            {"orientation", s.cleanup.orientation},
+            {"seconds", s.cleanup.seconds}}},
+          {"surface",
+           {{"method", s.surface.method},
+            {"spacing_mm", s.surface.spacing_mm},
+            {"faces_before_trim", s.surface.faces_before_trim},
+            {"faces_trimmed", s.surface.faces_trimmed},
+            {"faces", s.surface.faces},
+            {"seconds", s.surface.seconds}}},
+          {"repair",
+           {{"components_removed", s.repair.components_removed},
+            {"holes_filled", s.repair.holes_filled},
+            {"holes_left", s.repair.holes_left},
+            {"self_intersections_found", s.repair.self_intersections_found},
+            {"self_intersections_left", s.repair.self_intersections_left},
+            {"faces", s.repair.output_faces},
+            {"seconds", s.repair.seconds}}},
+          {"simplify",
+           {{"input_faces", s.simplify.input_faces},
+            {"output_faces", s.simplify.output_faces},
+            {"seconds", s.simplify.seconds}}},
+          {"colour",
+           {{"source", s.colour.source},
+            {"views", s.colour.views_used},
+            {"uncoloured_vertices", s.colour.uncoloured_vertices},
+            {"seconds", s.colour.seconds}}},
+          {"web", {{"faces", s.web_faces}, {"bytes", s.web_bytes}}}};
+}
+
+json OptionsJson(const MeshPipelineOptions& o) {
+  return {{"cleanup",
+           {{"skip", o.skip_cleanup},
+            {"voxel_size_mm", o.cleanup.voxel_size_mm},
+            {"statistical_k", o.cleanup.statistical_k},
+            {"statistical_std_ratio", o.cleanup.statistical_std_ratio},
+            {"radius_mm", o.cleanup.radius_mm},
+            {"radius_min_neighbours", o.cleanup.radius_min_neighbours},
+            {"normal_k", o.cleanup.normal_k},
+            {"recompute_normals", o.cleanup.recompute_normals}}},
+          {"surface",
+           {{"method", SurfaceMethodName(o.surface.method)},
+            {"poisson_angle_deg", o.surface.poisson_angle_deg},
+            {"poisson_radius", o.surface.poisson_radius},
+            {"poisson_distance", o.surface.poisson_distance},
+            {"trim_factor", o.surface.trim_factor},
+            {"af_radius_ratio_bound", o.surface.af_radius_ratio_bound},
+            {"af_beta", o.surface.af_beta},
+            {"af_max_edge_factor", o.surface.af_max_edge_factor}}},
+          {"repair",
+           {{"min_component_fraction", o.repair.min_component_fraction},
+            {"max_hole_edges", o.repair.max_hole_edges},
+            {"remove_self_intersections", o.repair.remove_self_intersections}}},
+          {"simplify",
+           {{"target_faces", o.simplify.target_faces},
+            {"max_error_mm", o.simplify.max_error_mm}}},
+          {"colour",
+           {{"max_views", o.colour.max_views},
+            {"max_angle_deg", o.colour.max_angle_deg},
+            {"depth_tolerance", o.colour.depth_tolerance}}},
+          {"web_budget_bytes", o.web_budget_bytes}};
+}
+
+}  // namespace
+
+bool MeshPipelineOptions::Check(std::string* error) const {
+  if (!cleanup.Check(error) || !surface.Check(error) || !repair.Check(error) ||
+      !simplify.Check(error) || !colour.Check(error))
+    return false;
+  if (web_budget_bytes < 4096) {
+    *error =
+        StrCat("MeshPipelineOptions::web_budget_bytes = ", web_budget_bytes,
+               ": must be at least 4096");
+    return false;
+  }
+  return true;
+}
+
+size_t WebFaceBudget(const TriangleMesh& mesh, size_t budget_bytes) {
+  if (mesh.faces.empty()) return 0;
+  const bool colors = mesh.colors.size() == mesh.vertices.size();
+  if (GlbSizeBytes(mesh.vertices.size(), mesh.faces.size(), true, colors) <=
+      budget_bytes)
+    return mesh.faces.size();
+  // Decimation keeps the vertex/face ratio roughly; solve for the faces.
+  const double ratio = double(mesh.vertices.size()) / double(mesh.faces.size());
+  const double per_face = 12.0 + ratio * (24.0 + (colors ? 4.0 : 0.0));
+  const double fixed = double(GlbSizeBytes(0, 0, true, colors));
+  // 3% headroom: collapses do not keep the ratio exactly.
+  return static_cast<size_t>(0.97 * (double(budget_bytes) - fixed) / per_face);
+}
+
+std::string MeshPipelineSummary::Report() const {
+  std::string out;
+  if (cleanup.input_points > 0) out += cleanup.Report() + "\n";
+  out += surface.Report() + "\n" + repair.Report() + "\n";
+  if (simplify.collapsed_edges > 0) out += simplify.Report() + "\n";
+  out += colour.Report() + "\n";
+  out += StrCat("result: ", topology.Report(), "; ",
+                topology.IsWatertight() ? "watertight" : "open", "\n");
+  if (web_faces > 0)
+    out += StrCat("web: ", web_faces, " faces, ", web_bytes, " bytes\n");
+  for (const fs::path& p : written) out += "wrote " + p.string() + "\n";
+  out += StrCat("total ", FormatDuration(seconds), "\n");
+  return out;
+}
+
+TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
+                             const MeshPipelineOptions& options,
+                             const fs::path& out_dir,
+                             MeshPipelineSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  const std::string source =
+      inputs.cloud_source.empty() ? "the point cloud" : inputs.cloud_source;
+  MeshPipelineSummary s;
+  std::vector<Eigen::Vector3d> centres;
+  if (inputs.reconstruction) {
+    for (const auto& [id, image] : inputs.reconstruction->images())
+      centres.push_back(image.ProjectionCentre());
+  }
+  PointCloud clean;
+  if (options.skip_cleanup) {
+    clean = cloud;
+  } else {
+    clean = CleanCloud(cloud, options.cleanup, centres, &s.cleanup, source);
+  }
+  LogInfo(s.cleanup.Report());
+  TriangleMesh mesh =
+      ReconstructSurface(clean, options.surface, &s.surface, source);
+  LogInfo(s.surface.Report());
+  mesh = RepairMesh(mesh, options.repair, &s.repair, source + " (surface)");
+  LogInfo(s.repair.Report());
+  mesh =
+      SimplifyMesh(mesh, options.simplify, &s.simplify, source + " (surface)");
+  mesh.normals = ComputeVertexNormals(mesh);
+  if (inputs.reconstruction && !inputs.images.empty()) {
+    ColourFromViews(*inputs.reconstruction, inputs.images, options.colour,
+                    &mesh, &s.colour);
+  } else if (clean.HasColors()) {
+    ColourFromCloud(clean, &mesh, &s.colour);
+  } else {
+    s.colour.source = "none";
+  }
+  s.topology = AnalyzeTopology(mesh);
+
+  fs::create_directories(out_dir);
+  const fs::path ply = out_dir / "mesh.ply";
+  WritePlyMesh(ply, mesh);
+  s.written.push_back(ply);
+  if (options.write_obj) {
+    WriteObjMesh(out_dir / "mesh.obj", mesh);
+    s.written.push_back(out_dir / "mesh.obj");
+    s.written.push_back(out_dir / "mesh.mtl");
+  }
+  if (options.write_stl) {
+    WriteStlMesh(out_dir / "mesh.stl", mesh);
+    s.written.push_back(out_dir / "mesh.stl");
+  }
+  if (options.write_glb) {
+    const TriangleMesh web =
+        WebMesh(mesh, options.web_budget_bytes, &s.web_simplify);
+    const fs::path glb = out_dir / "mesh.glb";
+    WriteGlb(glb, web, StrCat("ento3d ", ENTO3D_VERSION));
+    s.web_faces = web.faces.size();
+    s.web_bytes = fs::file_size(glb);
+    s.written.push_back(glb);
+  }
+  s.seconds = Since(start);
+
+  json sidecar;
+  sidecar["units"] = "mm";
+  sidecar["scale_source"] = options.scale_source;
+  sidecar["watertight"] = s.topology.IsWatertight();
+  sidecar["vertices"] = mesh.vertices.size();
+  sidecar["faces"] = mesh.faces.size();
+  sidecar["provenance"] = {{"steps", SummaryJson(s)},
+                           {"options", OptionsJson(options)},
+                           {"versions",
+                            {{"ento3d", ENTO3D_VERSION},
+                             {"cgal", internal::CgalVersion()},
+                             {"pcl", internal::PclVersion()}}},
+                           {"input_files", inputs.input_files},
+                           {"views", json::array()}};
+  if (inputs.reconstruction) {
+    for (const auto& [id, image] : inputs.images)
+      sidecar["provenance"]["views"].push_back(
+          inputs.reconstruction->image(id).name);
+  }
+  sidecar["files"] = json::array();
+  for (const fs::path& p : s.written)
+    sidecar["files"].push_back(p.filename().string());
+  sidecar["seconds"] = s.seconds;
+  const fs::path json_path = out_dir / "mesh.json";
+  WriteFileAtomically(json_path, sidecar.dump(2) + "\n");
+  s.written.push_back(json_path);
+  if (summary) *summary = s;
+  return mesh;
+}
+
+}  // namespace ento3d

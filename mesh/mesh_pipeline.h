@@ -1,0 +1,78 @@
+// `ento3d mesh` as a library call: clean-up, surface, repair, decimation,
+// colour, and the exports (PLY, OBJ + MTL, STL, web GLB under a size
+// budget) with a sidecar JSON of units, scale source and provenance.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/reconstruction.h"
+#include "mesh/cloud_cleanup.h"
+#include "mesh/mesh_repair.h"
+#include "mesh/mesh_simplify.h"
+#include "mesh/mesh_topology.h"
+#include "mesh/surface.h"
+#include "mesh/vertex_colour.h"
+
+namespace ento3d {
+
+struct MeshPipelineOptions {
+  CloudCleanupOptions cleanup;
+  // Skip clean-up (the cloud is already clean and oriented).
+  bool skip_cleanup = false;
+  SurfaceOptions surface;
+  MeshRepairOptions repair;
+  // Decimation of the full-resolution mesh (0 faces and 0 error: none).
+  MeshSimplifyOptions simplify;
+  VertexColourOptions colour;
+  // Size budget of mesh.glb in bytes; the web mesh is decimated to fit.
+  size_t web_budget_bytes = 10u * 1000u * 1000u;
+  // What fixes the scale, for the sidecar ("rig model (mm)" for rig
+  // folders, "synthetic truth (mm)", ...).
+  std::string scale_source = "reconstruction world frame (mm)";
+  // Write mesh.obj, mesh.stl and mesh.glb besides mesh.ply.
+  bool write_obj = true;
+  bool write_stl = true;
+  bool write_glb = true;
+
+  bool Check(std::string* error) const;
+};
+
+struct MeshPipelineSummary {
+  CloudCleanupSummary cleanup;
+  SurfaceSummary surface;
+  MeshRepairSummary repair;
+  MeshSimplifySummary simplify;
+  VertexColourSummary colour;
+  MeshSimplifySummary web_simplify;
+  MeshTopology topology;
+  size_t web_faces = 0;
+  size_t web_bytes = 0;
+  std::vector<std::filesystem::path> written;
+  double seconds = 0.0;
+  std::string Report() const;
+};
+
+// What the pipeline reads besides the cloud (all optional).
+struct MeshInputs {
+  std::string cloud_source;  // path of the cloud, for messages
+  const Reconstruction* reconstruction = nullptr;  // cameras for colour
+  std::map<image_t, cv::Mat> images;               // views for colour (BGR)
+  std::vector<std::string> input_files;            // recorded in the sidecar
+};
+
+// Meshes `cloud` and writes mesh.ply, mesh.obj/.mtl, mesh.stl, mesh.glb and
+// mesh.json into `out_dir` (created). Returns the full-resolution mesh.
+TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
+                             const MeshPipelineOptions& options,
+                             const std::filesystem::path& out_dir,
+                             MeshPipelineSummary* summary);
+
+// Face count whose GLB fits `budget_bytes` for a mesh like `mesh`.
+size_t WebFaceBudget(const TriangleMesh& mesh, size_t budget_bytes);
+
+}  // namespace ento3d

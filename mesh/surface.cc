@@ -1,0 +1,178 @@
+// Dispatch, checks and the method-independent steps of surface
+// reconstruction: spacing, trimming and outward orientation.
+#include "mesh/surface.h"
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "mesh/cloud_search.h"
+#include "mesh/mesh_topology.h"
+
+namespace ento3d {
+namespace {
+
+constexpr size_t kMinPoints = 10;
+
+// Flips each face-connected component whose faces disagree with the cloud's
+// normals (advancing front orients components consistently but not
+// necessarily outward).
+void OrientComponentsByNormals(const PointCloud& cloud, TriangleMesh* mesh) {
+  if (!cloud.HasNormals() || mesh->faces.empty()) return;
+  // Components by shared vertices (cheaper than edges and enough here).
+  std::vector<int> parent(mesh->vertices.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const Eigen::Vector3i& f : mesh->faces) {
+    parent[find(f[0])] = find(f[1]);
+    parent[find(f[1])] = find(f[2]);
+  }
+  std::vector<double> vote(mesh->vertices.size(), 0.0);
+  for (const Eigen::Vector3i& f : mesh->faces) {
+    const Eigen::Vector3f& a = mesh->vertices[f[0]];
+    const Eigen::Vector3f n =
+        (mesh->vertices[f[1]] - a).cross(mesh->vertices[f[2]] - a);
+    const Eigen::Vector3f m =
+        cloud.normals[f[0]] + cloud.normals[f[1]] + cloud.normals[f[2]];
+    vote[find(f[0])] += n.dot(m);
+  }
+  for (Eigen::Vector3i& f : mesh->faces) {
+    if (vote[find(f[0])] < 0.0) std::swap(f[1], f[2]);
+  }
+}
+
+}  // namespace
+
+std::string SurfaceMethodName(SurfaceMethod method) {
+  return method == SurfaceMethod::kPoisson ? "poisson" : "advancing-front";
+}
+
+SurfaceMethod ParseSurfaceMethod(const std::string& name) {
+  if (name == "poisson") return SurfaceMethod::kPoisson;
+  if (name == "advancing-front" || name == "af")
+    return SurfaceMethod::kAdvancingFront;
+  throw OptionError(StrCat("surface method '", name,
+                           "' is unknown: use poisson or advancing-front"));
+}
+
+bool SurfaceOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    *error = "SurfaceOptions::" + what;
+    return false;
+  };
+  if (spacing_k < 1) return fail(StrCat("spacing_k = ", spacing_k, ": >= 1"));
+  if (!(poisson_angle_deg > 0.0 && poisson_angle_deg <= 30.0))
+    return fail(StrCat("poisson_angle_deg = ", poisson_angle_deg,
+                       ": must be in (0, 30] (the mesher may not terminate "
+                       "above 30)"));
+  if (!(poisson_radius > 0.0))
+    return fail(StrCat("poisson_radius = ", poisson_radius, ": must be > 0"));
+  if (!(poisson_distance > 0.0))
+    return fail(
+        StrCat("poisson_distance = ", poisson_distance, ": must be > 0"));
+  if (!(trim_factor >= 0.0))
+    return fail(StrCat("trim_factor = ", trim_factor, ": must be >= 0"));
+  if (!(af_radius_ratio_bound > 0.0))
+    return fail(StrCat("af_radius_ratio_bound = ", af_radius_ratio_bound,
+                       ": must be > 0"));
+  if (!(af_beta > 0.0 && af_beta < M_PI))
+    return fail(StrCat("af_beta = ", af_beta, ": must be in (0, pi)"));
+  if (!(af_max_edge_factor >= 0.0))
+    return fail(
+        StrCat("af_max_edge_factor = ", af_max_edge_factor, ": must be >= 0"));
+  return true;
+}
+
+std::string SurfaceSummary::Report() const {
+  return StrCat("surface (", method, "): ", input_points, " points, spacing ",
+                spacing_mm, " mm -> ", vertices, " vertices, ", faces, " faces",
+                faces_trimmed > 0
+                    ? StrCat(" (", faces_trimmed, " of ", faces_before_trim,
+                             " trimmed far from the points)")
+                    : std::string(),
+                " (", FormatDuration(seconds), ")");
+}
+
+size_t internal::TrimFarFaces(const PointCloud& cloud, double max_distance,
+                              TriangleMesh* mesh) {
+  const CloudSearch search(cloud.points);
+  std::vector<int> nearest;
+  std::vector<float> distances;
+  search.Nearest(mesh->vertices, &nearest, &distances);
+  std::vector<Eigen::Vector3i> kept;
+  kept.reserve(mesh->faces.size());
+  for (const Eigen::Vector3i& f : mesh->faces) {
+    if (distances[f[0]] <= max_distance && distances[f[1]] <= max_distance &&
+        distances[f[2]] <= max_distance) {
+      kept.push_back(f);
+    }
+  }
+  const size_t removed = mesh->faces.size() - kept.size();
+  mesh->faces = std::move(kept);
+  mesh->face_labels.clear();
+  RemoveUnusedVertices(mesh);
+  return removed;
+}
+
+TriangleMesh ReconstructSurface(const PointCloud& cloud,
+                                const SurfaceOptions& options,
+                                SurfaceSummary* summary,
+                                const std::string& source) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  Require(cloud.IsConsistent(), source,
+          ": attribute lengths differ from the point count");
+  Require(cloud.size() >= kMinPoints, source, ": has ", cloud.size(),
+          " points; a surface needs at least ", kMinPoints,
+          " (is it the right file? was everything removed as outliers?)");
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    Require(cloud.points[i].allFinite(), source, ": point ", i,
+            " has a non-finite coordinate; run the clean-up first");
+  }
+  if (options.method == SurfaceMethod::kPoisson) {
+    Require(cloud.HasNormals(), source,
+            ": has no normals, which Poisson reconstruction needs; run the "
+            "clean-up (it estimates them) or use advancing-front");
+  }
+  SurfaceSummary s;
+  s.method = SurfaceMethodName(options.method);
+  s.input_points = cloud.size();
+  const CloudSearch search(cloud.points);
+  s.spacing_mm = search.AverageSpacing(options.spacing_k);
+  Require(s.spacing_mm > 0.0, source,
+          ": all points coincide (average spacing 0)");
+  TriangleMesh mesh;
+  if (options.method == SurfaceMethod::kPoisson) {
+    mesh = internal::PoissonSurface(cloud, options, s.spacing_mm);
+    s.faces_before_trim = mesh.faces.size();
+    if (options.trim_factor > 0.0) {
+      s.faces_trimmed = internal::TrimFarFaces(
+          cloud, options.trim_factor * s.spacing_mm, &mesh);
+    }
+  } else {
+    mesh = internal::AdvancingFrontSurface(cloud, options, s.spacing_mm);
+    s.faces_before_trim = mesh.faces.size();
+    OrientComponentsByNormals(cloud, &mesh);
+    RemoveUnusedVertices(&mesh);
+  }
+  Require(!mesh.faces.empty(), "surface reconstruction of ", source, " (",
+          cloud.size(), " points) produced no faces",
+          options.method == SurfaceMethod::kPoisson
+              ? "; try a larger trim factor or check the normals"
+              : "; the points may be too sparse or noisy");
+  s.vertices = mesh.vertices.size();
+  s.faces = mesh.faces.size();
+  s.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  if (summary) *summary = s;
+  return mesh;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,80 @@
+// Surface reconstruction from an oriented cloud (CGAL): Poisson (default),
+// trimmed where it strays from the points, or advancing front, which
+// interpolates the points and keeps thin parts (legs, antennae) thin.
+#pragma once
+
+#include <string>
+
+#include "core/point_cloud.h"
+
+namespace ento3d {
+
+enum class SurfaceMethod {
+  kPoisson,         // smooth, closed; trimmed far from the points
+  kAdvancingFront,  // interpolating; keeps thin tubes; may be open
+};
+
+// "poisson" / "advancing-front"; ParseSurfaceMethod throws OptionError.
+std::string SurfaceMethodName(SurfaceMethod method);
+SurfaceMethod ParseSurfaceMethod(const std::string& name);
+
+struct SurfaceOptions {
+  SurfaceMethod method = SurfaceMethod::kPoisson;
+  // Neighbours defining the average spacing that scales the criteria below.
+  int spacing_k = 6;
+  // Poisson meshing criteria (CGAL Surface_mesher): minimum triangle angle
+  // in degrees, maximum triangle radius and maximum distance to the implicit
+  // surface, both in multiples of the average spacing.
+  double poisson_angle_deg = 20.0;
+  double poisson_radius = 30.0;
+  double poisson_distance = 0.25;
+  // Trimming: Poisson faces with a vertex farther than trim_factor * spacing
+  // from every input point are removed (bubbles over gaps, fattened legs);
+  // 0 keeps the whole closed surface.
+  double trim_factor = 3.0;
+  // Advancing front: the radius-ratio bound of candidate triangles and the
+  // maximum dihedral angle (radians) between neighbouring triangles.
+  double af_radius_ratio_bound = 5.0;
+  double af_beta = 0.52;
+  // Advancing front: triangles with an edge longer than this multiple of the
+  // spacing are not created (0 = no limit); keeps gaps open.
+  double af_max_edge_factor = 0.0;
+
+  bool Check(std::string* error) const;
+};
+
+struct SurfaceSummary {
+  std::string method;
+  size_t input_points = 0;
+  double spacing_mm = 0.0;
+  size_t faces_before_trim = 0;
+  size_t faces_trimmed = 0;
+  size_t vertices = 0;
+  size_t faces = 0;
+  double seconds = 0.0;
+  std::string Report() const;
+};
+
+// Throws Error naming `source` when the cloud is too small (< 10 points),
+// has non-finite coordinates or (for Poisson) no normals, and when the
+// reconstruction produces no surface.
+TriangleMesh ReconstructSurface(const PointCloud& cloud,
+                                const SurfaceOptions& options,
+                                SurfaceSummary* summary,
+                                const std::string& source = "the point cloud");
+
+namespace internal {
+// The method-specific halves (poisson_surface.cc, advancing_front_surface.cc).
+TriangleMesh PoissonSurface(const PointCloud& cloud,
+                            const SurfaceOptions& options, double spacing);
+TriangleMesh AdvancingFrontSurface(const PointCloud& cloud,
+                                   const SurfaceOptions& options,
+                                   double spacing);
+// Removes faces with a vertex farther than `max_distance` from the cloud,
+// and then unused vertices; returns the number of faces removed.
+size_t TrimFarFaces(const PointCloud& cloud, double max_distance,
+                    TriangleMesh* mesh);
+std::string CgalVersion();
+}  // namespace internal
+
+}  // namespace ento3d
