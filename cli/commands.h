@@ -14,5 +14,6 @@ void AddEvalCommand(CLI::App& app);
 void AddColmapCommands(CLI::App& app);
 void AddDensifyCommand(CLI::App& app);
 void AddMeshCommands(CLI::App& app);
+void AddStackingCommands(CLI::App& app);
 
 }  // namespace ento3d::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   ento3d::cli::AddColmapCommands(app);
   ento3d::cli::AddDensifyCommand(app);
   ento3d::cli::AddMeshCommands(app);
+  ento3d::cli::AddStackingCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

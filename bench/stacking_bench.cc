@@ -1,0 +1,375 @@
+// stacking_bench: scores `ento3d stack` and `ento3d mask` on synthetic
+// specimens (synth/) and prints a table: PSNR and SSIM of the fused views
+// against the true all-in-focus images (inside the true mask and overall)
+// next to hugin's align_image_stack + enfuse on the same stacks, the speed
+// in input megapixels per second at the rig's 2736x1824 with 10 slices and
+// the peak memory of one view in flight, and the masks' IoU and thin-part
+// recall against the true masks and labels.
+//
+//   stacking_bench [--folder DIR] [--render DIR] [--views 1x3] [--width 960]
+//                  [--height 640] [--slices 11] [--sweep MM] [--runs 3]
+//                  [--no-enfuse]
+//                  [--no-speed] [--speed-only]
+//   stacking_bench --stack-only SLICE_DIR  (internal: one view, for RSS)
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <omp.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "core/image_io.h"
+#include "stacking/specimen_mask.h"
+#include "stacking/stack_view.h"
+#include "stacking/synthetic_stack.h"
+#include "synth/image_metrics.h"
+#include "synth/mask_metrics.h"
+#include "synth/specimen_folder.h"
+
+namespace fs = std::filesystem;
+using namespace ento3d;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+struct Args {
+  std::string folder, render;
+  std::string views = "1x3";
+  int width = 960, height = 640, slices = 11, runs = 3;
+  double sweep_mm = 0;  // 0: synth's default focus sweep
+  bool enfuse = true, speed = true, quality = true;
+  std::string stack_only;
+};
+
+Args ParseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> std::string {
+      Require<OptionError>(i + 1 < argc, k, " needs a value");
+      return argv[++i];
+    };
+    if (k == "--folder")
+      a.folder = next();
+    else if (k == "--render")
+      a.render = next();
+    else if (k == "--views")
+      a.views = next();
+    else if (k == "--width")
+      a.width = std::stoi(next());
+    else if (k == "--height")
+      a.height = std::stoi(next());
+    else if (k == "--slices")
+      a.slices = std::stoi(next());
+    else if (k == "--sweep")
+      a.sweep_mm = std::stod(next());
+    else if (k == "--runs")
+      a.runs = std::stoi(next());
+    else if (k == "--no-enfuse")
+      a.enfuse = false;
+    else if (k == "--no-speed")
+      a.speed = false;
+    else if (k == "--speed-only")
+      a.quality = false;
+    else if (k == "--stack-only")
+      a.stack_only = next();
+    else
+      throw OptionError("stacking_bench: unknown argument " + k);
+  }
+  return a;
+}
+
+// The slice files raw/NAME_s00.png, _s01, ... of one view.
+std::vector<fs::path> SliceFiles(const fs::path& raw, const std::string& name) {
+  std::vector<fs::path> files;
+  for (int s = 0;; ++s) {
+    char suffix[32];
+    std::snprintf(suffix, sizeof(suffix), "_s%02d.png", s);
+    const fs::path p = raw / (name + suffix);
+    if (!fs::exists(p)) break;
+    files.push_back(p);
+  }
+  return files;
+}
+
+std::vector<std::string> ViewNames(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder / "truth" / "images")) {
+    names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// hugin's align_image_stack (-m: magnification) then enfuse with contrast
+// weighting and hard masks, the usual focus-stacking recipe. Returns the
+// fused image (empty on failure) and the time.
+cv::Mat RunEnfuse(const std::vector<fs::path>& files, const fs::path& work,
+                  double* seconds) {
+  fs::remove_all(work);
+  fs::create_directories(work);
+  std::string cmd =
+      "align_image_stack -m --use-given-order -a " + (work / "al").string();
+  for (const fs::path& f : files) cmd += " " + f.string();
+  cmd += " > " + (work / "align.log").string() + " 2>&1";
+  const Clock::time_point start = Clock::now();
+  if (std::system(cmd.c_str()) != 0) return {};
+  std::string fuse =
+      "enfuse --exposure-weight=0 --saturation-weight=0 --contrast-weight=1 "
+      "--hard-mask --output=" +
+      (work / "fused.tif").string();
+  for (size_t k = 0; k < files.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "al%04zu.tif", k);
+    fuse += " " + (work / name).string();
+  }
+  fuse += " > " + (work / "enfuse.log").string() + " 2>&1";
+  if (std::system(fuse.c_str()) != 0) return {};
+  *seconds = Seconds(start);
+  return ReadImage(work / "fused.tif", ImageReadMode::kColor);
+}
+
+struct Row {
+  std::string method;
+  std::vector<double> psnr_in, ssim_in, psnr_all, ssim_all, seconds;
+  double input_mp = 0;
+};
+
+void PrintRow(const Row& r) {
+  std::printf("%-26s %9.2f %8.4f %9.2f %8.4f %9.2f %8.2f\n", r.method.c_str(),
+              Median(r.psnr_in), Median(r.ssim_in), Median(r.psnr_all),
+              Median(r.ssim_all), Median(r.seconds),
+              r.input_mp / std::max(1e-9, Median(r.seconds)));
+}
+
+void Score(const cv::Mat& image, const cv::Mat& truth, const cv::Mat& mask,
+           Row* row) {
+  ImageMetricsOptions o;
+  const ImageScores in = CompareImages(image, truth, mask, o);
+  const ImageScores all = CompareImages(image, truth, cv::Mat(), o);
+  row->psnr_in.push_back(in.psnr_db);
+  row->ssim_in.push_back(in.ssim);
+  row->psnr_all.push_back(all.psnr_db);
+  row->ssim_all.push_back(all.ssim);
+}
+
+void QualityTable(const fs::path& folder, const Args& args) {
+  const std::vector<std::string> names = ViewNames(folder);
+  Row ours{"ento3d stack", {}, {}, {}, {}, {}};
+  Row reuse{"ento3d stack (reuse T)", {}, {}, {}, {}, {}};
+  Row enfuse{"align_image_stack+enfuse", {}, {}, {}, {}, {}};
+  MaskCounts mask_counts, truth_mask_counts;
+  std::vector<std::vector<SliceFromRef>> transforms;
+  std::printf("\nper view (PSNR dB inside the true mask: ours / enfuse)\n");
+  for (const std::string& name : names) {
+    const std::vector<fs::path> files = SliceFiles(folder / "raw", name);
+    if (files.empty()) continue;
+    const cv::Mat truth =
+        ReadImage(folder / "truth" / "images" / (name + ".png"));
+    const cv::Mat mask = ReadImage(folder / "truth" / "masks" / (name + ".png"),
+                                   ImageReadMode::kGray);
+    const cv::Mat labels =
+        ReadImage(folder / "truth" / "labels" / (name + ".png"),
+                  ImageReadMode::kUnchanged);
+    const double mp = files.size() * truth.total() / 1e6;
+    StackViewOptions options;
+    std::vector<double> times;
+    StackViewResult result;
+    for (int r = 0; r < args.runs; ++r) {
+      const Clock::time_point start = Clock::now();
+      result = StackSliceFiles(files, options);
+      times.push_back(Seconds(start));
+    }
+    transforms.push_back(result.transforms);
+    Score(result.fusion.image, truth, mask, &ours);
+    ours.seconds.push_back(Median(times));
+    ours.input_mp = mp;
+    const double ours_in = ours.psnr_in.back();
+
+    MaskOptions mask_options;
+    const MaskResult m =
+        ComputeSpecimenMask(result.fusion.image, result.fusion.focus_ratio,
+                            cv::Mat(), mask_options);
+    mask_counts.Add(CountMask(m.mask, mask, labels, MaskMetricsOptions()));
+    // The same on the true all-in-focus image: the masking alone, without
+    // what the stack could not bring into focus.
+    const MaskResult mt =
+        ComputeSpecimenMask(truth, cv::Mat(), cv::Mat(), mask_options);
+    truth_mask_counts.Add(
+        CountMask(mt.mask, mask, labels, MaskMetricsOptions()));
+
+    double enfuse_in = 0;
+    if (args.enfuse) {
+      double seconds = 0;
+      const cv::Mat fused = RunEnfuse(
+          files, fs::temp_directory_path() / "stacking_bench_enfuse", &seconds);
+      if (!fused.empty() && fused.size() == truth.size()) {
+        Score(fused, truth, mask, &enfuse);
+        enfuse.seconds.push_back(seconds);
+        enfuse.input_mp = mp;
+        enfuse_in = enfuse.psnr_in.back();
+      }
+    }
+    std::printf("  %-8s %6.2f / %6.2f\n", name.c_str(), ours_in, enfuse_in);
+  }
+  // Transforms estimated once (median over the views) and reused.
+  if (!transforms.empty()) {
+    const std::vector<SliceFromRef> shared = MedianTransforms(transforms);
+    for (const std::string& name : names) {
+      const std::vector<fs::path> files = SliceFiles(folder / "raw", name);
+      if (files.size() != shared.size()) continue;
+      const cv::Mat truth =
+          ReadImage(folder / "truth" / "images" / (name + ".png"));
+      const cv::Mat mask = ReadImage(
+          folder / "truth" / "masks" / (name + ".png"), ImageReadMode::kGray);
+      const Clock::time_point start = Clock::now();
+      const StackViewResult r =
+          StackSliceFiles(files, StackViewOptions(), &shared);
+      reuse.seconds.push_back(Seconds(start));
+      reuse.input_mp = files.size() * truth.total() / 1e6;
+      Score(r.fusion.image, truth, mask, &reuse);
+    }
+  }
+  std::printf("\n%-26s %9s %8s %9s %8s %9s %8s\n", "stacking", "PSNR_in",
+              "SSIM_in", "PSNR_all", "SSIM_all", "s/view", "MP/s");
+  PrintRow(ours);
+  if (!reuse.seconds.empty()) PrintRow(reuse);
+  if (!enfuse.seconds.empty()) PrintRow(enfuse);
+  std::printf("targets: PSNR_in >= 38 dB and >= enfuse + 1 dB\n");
+  for (int which = 0; which < 2; ++which) {
+    const MaskScores s = ScoreMask(which ? truth_mask_counts : mask_counts);
+    std::printf(
+        "\nmasks on %s (pooled over %zu views): IoU %.4f  "
+        "precision %.4f  recall %.4f  boundary F %.4f  thin-part "
+        "recall %.4f\n",
+        which ? "the true all-in-focus images" : "our fused images",
+        names.size(), s.iou, s.precision, s.recall, s.boundary_f,
+        s.thin_recall);
+    for (const auto& [label, recall] : s.part_recall) {
+      std::printf("  part %d recall %.4f\n", label, recall);
+    }
+  }
+  std::printf("targets: IoU >= 0.97, thin-part recall >= 0.90\n");
+}
+
+// Child mode: stack one view's slices from files, print the time.
+int StackOnly(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (int k = 0;; ++k) {
+    const fs::path p = dir / ("s" + std::to_string(k) + ".png");
+    if (!fs::exists(p)) break;
+    files.push_back(p);
+  }
+  Clock::time_point start = Clock::now();
+  const StackViewResult r = StackSliceFiles(files, StackViewOptions());
+  const double aligned = Seconds(start);
+  // Again with the transforms given, as --reuse-transforms does per view.
+  start = Clock::now();
+  const StackViewResult again =
+      StackSliceFiles(files, StackViewOptions(), &r.transforms);
+  std::printf(
+      "aligning %.3f s (read %.3f align %.3f fuse %.3f); reused "
+      "transforms %.3f s\n",
+      aligned, r.read_seconds, r.align_seconds, r.fuse_seconds, Seconds(start));
+  (void)again;
+  return 0;
+}
+
+void SpeedTable(const Args& args) {
+  const fs::path dir = fs::temp_directory_path() / "stacking_bench_speed";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    SyntheticStackOptions o;
+    o.width = 2736;
+    o.height = 1824;
+    o.slices = 10;
+    o.magnification = 1.012;
+    const SyntheticStack stack = MakeSyntheticStack(o);
+    for (int k = 0; k < o.slices; ++k) {
+      WriteImage(dir / ("s" + std::to_string(k) + ".png"), stack.slices[k]);
+    }
+  }
+  std::vector<double> total, read, align, fuse, rss;
+  for (int r = 0; r < args.runs; ++r) {
+    const std::string cmd = "/proc/self/exe";
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(cmd.c_str(), cmd.c_str(), "--stack-only", dir.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    // The child prints its times on our stdout; wait4 gives its peak RSS.
+    wait4(pid, &status, 0, &usage);
+    rss.push_back(usage.ru_maxrss / 1024.0);
+  }
+  std::printf(
+      "\nspeed: 2736x1824, 10 slices (PNG files), %u cores, %d "
+      "OpenMP threads; peak RSS of one view in flight %.0f MB "
+      "(median of %d runs; each run's times above; input MP/s = 49.9 MP "
+      "/ seconds)\n",
+      std::thread::hardware_concurrency(), omp_get_max_threads(), Median(rss),
+      args.runs);
+  std::printf(
+      "targets: >= 6 MP/s (50 MP in <= 8.3 s) on 2 cores, < 2048 "
+      "MB per view\n");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Args args = ParseArgs(argc, argv);
+    if (!args.stack_only.empty()) return StackOnly(args.stack_only);
+    if (args.quality) {
+      fs::path folder = args.folder;
+      if (folder.empty()) {
+        folder = args.render.empty()
+                     ? fs::temp_directory_path() / "stacking_bench_scene"
+                     : fs::path(args.render);
+        SynthOptions o;
+        const size_t x = args.views.find('x');
+        o.rig.tilt_count = std::stoi(args.views.substr(0, x));
+        o.rig.pan_count = std::stoi(args.views.substr(x + 1));
+        o.rig.width = args.width;
+        o.rig.height = args.height;
+        o.rig.slices = args.slices;
+        o.force = true;
+        if (args.sweep_mm > 0) o.rig.sweep_depth_mm = args.sweep_mm;
+        std::printf("rendering %s (%s views, %dx%d, %d slices)\n",
+                    folder.c_str(), args.views.c_str(), args.width, args.height,
+                    args.slices);
+        WriteSyntheticSpecimen(o, folder);
+      }
+      QualityTable(folder, args);
+    }
+    if (args.speed) SpeedTable(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stacking_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

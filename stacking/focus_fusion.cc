@@ -1,0 +1,273 @@
+#include "stacking/focus_fusion.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "stacking/laplacian_pyramid.h"
+
+namespace ento3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Where flat areas may average slices: 0 near confident pixels (within
+// guard_px), rising smoothly to 1 far from them. Computed at a quarter of
+// the resolution: it only needs to be smooth.
+cv::Mat FlatAreaWeight(const cv::Mat& confidence, double guard_px) {
+  const double scale = 0.25;
+  cv::Mat small;
+  cv::resize(confidence, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  cv::Mat near = small > 0.05f;
+  const int radius = std::max(1, static_cast<int>(guard_px * scale));
+  cv::dilate(near, near,
+             cv::getStructuringElement(
+                 cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  cv::Mat flat;
+  near.convertTo(flat, CV_32F, -1.0 / 255.0, 1.0);
+  const double sigma = std::max(1.0, radius / 2.0);
+  cv::GaussianBlur(flat, flat, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  cv::Mat full;
+  cv::resize(flat, full, confidence.size(), 0, 0, cv::INTER_LINEAR);
+  return full;
+}
+
+void CheckSlice(const cv::Mat& image, const cv::Mat& valid, cv::Size size,
+                int slice) {
+  Require(image.type() == CV_32FC3 && image.size() == size, "FuseStack: slice ",
+          slice, " is not a CV_32FC3 image of ", size.width, "x", size.height);
+  Require(valid.empty() || (valid.type() == CV_8U && valid.size() == size),
+          "FuseStack: the valid mask of slice ", slice,
+          " is not CV_8U of the image's size");
+}
+
+}  // namespace
+
+bool FusionOptions::Check(std::string* error) const {
+  if (!focus.Check(error)) return false;
+  if (median_size < 1 || median_size % 2 == 0 || median_size > 15) {
+    *error = StrCat("fusion.median_size = ", median_size,
+                    ": use an odd size from 1 (off) to 15");
+    return false;
+  }
+  if (!(confidence_ratio >= 1 && confidence_ratio <= 1000)) {
+    *error = StrCat("fusion.confidence_ratio = ", confidence_ratio,
+                    ": use 1 to 1000 (multiples of the noise floor)");
+    return false;
+  }
+  if (!(slice_sigma >= 0.2 && slice_sigma <= 10)) {
+    *error =
+        StrCat("fusion.slice_sigma = ", slice_sigma, ": use 0.2 to 10 slices");
+    return false;
+  }
+  if (!(flat_slice_sigma == 0 ||
+        (flat_slice_sigma >= slice_sigma && flat_slice_sigma <= 50))) {
+    *error = StrCat("fusion.flat_slice_sigma = ", flat_slice_sigma,
+                    ": use 0 (off) or slice_sigma to 50 slices");
+    return false;
+  }
+  if (!(flat_guard_px >= 4 && flat_guard_px <= 1000)) {
+    *error = StrCat("fusion.flat_guard_px = ", flat_guard_px,
+                    ": use 4 to 1000 pixels");
+    return false;
+  }
+  if (max_levels < 1 || max_levels > 16) {
+    *error = StrCat("fusion.max_levels = ", max_levels, ": use 1 to 16");
+    return false;
+  }
+  return true;
+}
+
+cv::Mat FillByConfidence(const cv::Mat& values, const cv::Mat& weights,
+                         float fallback) {
+  Require(values.type() == CV_32F && weights.type() == CV_32F &&
+              values.size() == weights.size() && !values.empty(),
+          "FillByConfidence: needs two CV_32F maps of one size");
+  const int levels = PyramidLevelsFor(values.size(), 16, 2);
+  Pyramid numerator = BuildGaussianPyramid(values.mul(weights), levels);
+  Pyramid denominator = BuildGaussianPyramid(weights, levels);
+  auto estimate = [&](int l) {
+    cv::Mat est(numerator[l].size(), CV_32F);
+    for (int y = 0; y < est.rows; ++y) {
+      const float* n = numerator[l].ptr<float>(y);
+      const float* d = denominator[l].ptr<float>(y);
+      float* e = est.ptr<float>(y);
+      for (int x = 0; x < est.cols; ++x) {
+        e[x] = d[x] > 1e-6f ? n[x] / d[x] : fallback;
+      }
+    }
+    return est;
+  };
+  cv::Mat result = estimate(levels - 1);
+  cv::Mat up;
+  for (int l = levels - 2; l >= 0; --l) {
+    cv::pyrUp(result, up, numerator[l].size());
+    cv::Mat est = estimate(l);
+    const cv::Mat& d = denominator[l];
+    // Trust a level's own estimate as far as it has weight behind it; a
+    // half-covered neighbourhood already counts as fully covered.
+    for (int y = 0; y < est.rows; ++y) {
+      float* e = est.ptr<float>(y);
+      const float* u = up.ptr<float>(y);
+      const float* w = d.ptr<float>(y);
+      for (int x = 0; x < est.cols; ++x) {
+        const float alpha = std::min(1.0f, 2.0f * w[x]);
+        e[x] = alpha * e[x] + (1.0f - alpha) * u[x];
+      }
+    }
+    result = est;
+  }
+  return result;
+}
+
+FusionResult FuseStack(const SliceSource& source,
+                       const FusionOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), "FuseStack: ", error);
+  Require(source.count >= 1 && source.count <= 255 && source.get,
+          "FuseStack: needs 1 to 255 slices, got ", source.count);
+  Require(source.size.area() > 0, "FuseStack: empty slice size");
+  const cv::Size size = source.size;
+  const int n = source.count;
+  FusionResult result;
+  Clock::time_point start = Clock::now();
+
+  // Pass 1: the sharpest slice per pixel.
+  cv::Mat best_focus(size, CV_32F, cv::Scalar(0));
+  cv::Mat best_index(size, CV_8U, cv::Scalar(source.reference));
+  std::vector<double> noise;
+  cv::Mat image, valid, gray, focus;
+  for (int k = 0; k < n; ++k) {
+    source.get(k, &image, &valid);
+    CheckSlice(image, valid, size, k);
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    noise.push_back(EstimateNoiseSigma(gray));
+    FocusMeasureInto(gray, options.focus, &focus);
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < size.height; ++y) {
+      const float* f = focus.ptr<float>(y);
+      const uchar* v = valid.empty() ? nullptr : valid.ptr<uchar>(y);
+      float* best = best_focus.ptr<float>(y);
+      uchar* index = best_index.ptr<uchar>(y);
+      for (int x = 0; x < size.width; ++x) {
+        if ((v == nullptr || v[x]) && f[x] > best[x]) {
+          best[x] = f[x];
+          index[x] = static_cast<uchar>(k);
+        }
+      }
+    }
+  }
+  std::nth_element(noise.begin(), noise.begin() + noise.size() / 2,
+                   noise.end());
+  result.noise_sigma = noise[noise.size() / 2];
+  // A noise-free (rendered) stack still has quantisation noise.
+  const double floor =
+      FocusNoiseFloor(std::max(result.noise_sigma, 0.3), options.focus);
+  result.focus_ratio = best_focus / floor;
+
+  if (options.median_size > 1) {
+    cv::medianBlur(best_index, best_index, options.median_size);
+  }
+  cv::Mat index_float;
+  best_index.convertTo(index_float, CV_32F);
+  cv::Mat confidence;
+  cv::subtract(result.focus_ratio, options.confidence_ratio, confidence);
+  confidence =
+      cv::min(cv::max(confidence / options.confidence_ratio, 0.0), 1.0);
+  result.confident_fraction =
+      static_cast<double>(cv::countNonZero(confidence > 0)) / size.area();
+  result.slice_map = FillByConfidence(index_float, confidence,
+                                      static_cast<float>(source.reference));
+  cv::Mat flat;
+  if (options.flat_slice_sigma > 0) {
+    flat = FlatAreaWeight(confidence, options.flat_guard_px);
+  }
+  result.select_seconds = SecondsSince(start);
+
+  // Pass 2: blend in the Laplacian pyramid.
+  start = Clock::now();
+  const int levels = PyramidLevelsFor(size, options.max_levels, 16);
+  result.levels = levels;
+  Pyramid sum(levels), weight_sum(levels);
+  {
+    cv::Size s = size;
+    for (int l = 0; l < levels; ++l) {
+      sum[l] = cv::Mat::zeros(s, CV_32FC3);
+      weight_sum[l] = cv::Mat::zeros(s, CV_32F);
+      s = cv::Size((s.width + 1) / 2, (s.height + 1) / 2);
+    }
+  }
+  cv::Mat weight(size, CV_32F), scratch;
+  Pyramid bands, weights;
+  for (int k = 0; k < n; ++k) {
+    // Weights first: a slice that no pixel selects is not read again.
+    float max_weight = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_weight)
+    for (int y = 0; y < size.height; ++y) {
+      const float* d = result.slice_map.ptr<float>(y);
+      const float* f = flat.empty() ? nullptr : flat.ptr<float>(y);
+      float* w = weight.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x) {
+        double sigma = options.slice_sigma;
+        if (f != nullptr) {
+          sigma += f[x] * (options.flat_slice_sigma - options.slice_sigma);
+        }
+        const double t = (k - d[x]) / sigma;
+        w[x] = static_cast<float>(std::exp(-0.5 * t * t));
+        max_weight = std::max(max_weight, w[x]);
+      }
+    }
+    if (max_weight < 1e-4f) continue;
+    source.get(k, &image, &valid);
+    CheckSlice(image, valid, size, k);
+    if (!valid.empty()) weight.setTo(0, valid == 0);
+    BuildLaplacianPyramidInto(image, levels, &bands, &scratch);
+    BuildGaussianPyramidInto(weight, levels, &weights);
+    for (int l = 0; l < levels; ++l) {
+      const int rows = bands[l].rows, cols = bands[l].cols;
+#pragma omp parallel for schedule(static)
+      for (int y = 0; y < rows; ++y) {
+        const float* b = bands[l].ptr<float>(y);
+        const float* w = weights[l].ptr<float>(y);
+        float* s = sum[l].ptr<float>(y);
+        float* ws = weight_sum[l].ptr<float>(y);
+        for (int x = 0; x < cols; ++x) {
+          s[3 * x] += w[x] * b[3 * x];
+          s[3 * x + 1] += w[x] * b[3 * x + 1];
+          s[3 * x + 2] += w[x] * b[3 * x + 2];
+          ws[x] += w[x];
+        }
+      }
+    }
+  }
+  for (int l = 0; l < levels; ++l) {
+    const int rows = sum[l].rows, cols = sum[l].cols;
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < rows; ++y) {
+      float* s = sum[l].ptr<float>(y);
+      const float* ws = weight_sum[l].ptr<float>(y);
+      for (int x = 0; x < cols; ++x) {
+        const float inv = ws[x] > 1e-8f ? 1.0f / ws[x] : 0.0f;
+        s[3 * x] *= inv;
+        s[3 * x + 1] *= inv;
+        s[3 * x + 2] *= inv;
+      }
+    }
+    weight_sum[l].release();
+  }
+  const cv::Mat fused = CollapseLaplacianPyramid(sum);
+  fused.convertTo(result.image, CV_8UC3);  // rounds and saturates
+  result.slice_map.convertTo(result.index, CV_16U);
+  result.blend_seconds = SecondsSince(start);
+  return result;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,68 @@
+#include "stacking/focus_measure.h"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace ento3d {
+
+bool FocusMeasureOptions::Check(std::string* error) const {
+  if (!(presmooth_sigma >= 0 && presmooth_sigma <= 5)) {
+    *error = StrCat("focus.presmooth_sigma = ", presmooth_sigma,
+                    ": use 0 (none) to 5 pixels");
+    return false;
+  }
+  if (!(window_sigma > 0 && window_sigma <= 20)) {
+    *error = StrCat("focus.window_sigma = ", window_sigma,
+                    ": use more than 0 and at most 20 pixels");
+    return false;
+  }
+  return true;
+}
+
+void FocusMeasureInto(const cv::Mat& gray, const FocusMeasureOptions& options,
+                      cv::Mat* energy) {
+  Require(gray.type() == CV_32F, "FocusMeasure: needs a CV_32F image");
+  thread_local cv::Mat smooth, laplacian;
+  const cv::Mat* source = &gray;
+  if (options.presmooth_sigma > 0) {
+    cv::GaussianBlur(gray, smooth, cv::Size(), options.presmooth_sigma,
+                     options.presmooth_sigma, cv::BORDER_REFLECT);
+    source = &smooth;
+  }
+  cv::Laplacian(*source, laplacian, CV_32F, 1, 1.0, 0.0, cv::BORDER_REFLECT);
+  cv::multiply(laplacian, laplacian, laplacian);
+  cv::GaussianBlur(laplacian, *energy, cv::Size(), options.window_sigma,
+                   options.window_sigma, cv::BORDER_REFLECT);
+}
+
+cv::Mat FocusMeasure(const cv::Mat& gray, const FocusMeasureOptions& options) {
+  cv::Mat energy;
+  FocusMeasureInto(gray, options, &energy);
+  return energy;
+}
+
+double EstimateNoiseSigma(const cv::Mat& gray) {
+  Require(gray.type() == CV_32F && gray.rows >= 3 && gray.cols >= 3,
+          "EstimateNoiseSigma: needs a CV_32F image of at least 3x3");
+  const cv::Matx33f kernel(1, -2, 1, -2, 4, -2, 1, -2, 1);
+  thread_local cv::Mat response;
+  cv::filter2D(gray, response, CV_32F, kernel);
+  const cv::Rect inner(1, 1, gray.cols - 2, gray.rows - 2);
+  const double sum = cv::norm(response(inner), cv::NORM_L1);
+  return std::sqrt(M_PI / 2.0) * sum / (6.0 * inner.area());
+}
+
+double FocusNoiseFloor(double noise_sigma, const FocusMeasureOptions& options) {
+  // Measured once on a fixed noise image: the operator is linear before the
+  // square, so the floor scales with the variance.
+  cv::Mat noise(192, 192, CV_32F);
+  cv::RNG rng(12345);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+  const cv::Mat energy = FocusMeasure(noise, options);
+  return cv::mean(energy)[0] * noise_sigma * noise_sigma;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,36 @@
+// Per-pixel sharpness of a slice: the local energy of its Laplacian, and the
+// level that pure sensor noise gives it (so that "sharp" means "above noise"
+// whatever the camera).
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace ento3d {
+
+struct FocusMeasureOptions {
+  // Gaussian pre-smoothing before the Laplacian, in pixels; damps the noise
+  // that would otherwise dominate the finest scale.
+  double presmooth_sigma = 0.8;
+  // Gaussian window over which the squared Laplacian is summed, in pixels.
+  // Larger is steadier on weak texture; smaller keeps thin legs apart.
+  double window_sigma = 2.0;
+
+  bool Check(std::string* error) const;
+};
+
+// `gray`: CV_32F grey levels (0..255). Returns CV_32F, same size.
+cv::Mat FocusMeasure(const cv::Mat& gray, const FocusMeasureOptions& options);
+// The same into `energy`, reusing its buffer (and per-thread scratch).
+void FocusMeasureInto(const cv::Mat& gray, const FocusMeasureOptions& options,
+                      cv::Mat* energy);
+
+// Standard deviation of additive noise in `gray` (CV_32F), by Immerkaer's
+// (1996) Laplacian-difference estimator: robust to image structure.
+double EstimateNoiseSigma(const cv::Mat& gray);
+
+// The mean FocusMeasure of white noise of standard deviation `noise_sigma`.
+double FocusNoiseFloor(double noise_sigma, const FocusMeasureOptions& options);
+
+}  // namespace ento3d

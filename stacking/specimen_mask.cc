@@ -1,0 +1,273 @@
+#include "stacking/specimen_mask.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "stacking/focus_measure.h"
+
+namespace ento3d {
+namespace {
+
+cv::Mat MeasureFocusRatio(const cv::Mat& image) {
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  gray.convertTo(gray, CV_32F);
+  const FocusMeasureOptions options;
+  const double floor =
+      FocusNoiseFloor(std::max(0.3, EstimateNoiseSigma(gray)), options);
+  return FocusMeasure(gray, options) / floor;
+}
+
+// Components of `grow` that contain a pixel of `seed`.
+cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(grow | seed, labels, 8, CV_32S);
+  std::vector<uchar> keep(n, 0);
+  for (int y = 0; y < seed.rows; ++y) {
+    const uchar* s = seed.ptr<uchar>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < seed.cols; ++x) {
+      if (s[x]) keep[l[x]] = 1;
+    }
+  }
+  keep[0] = 0;
+  cv::Mat out(seed.size(), CV_8U);
+  for (int y = 0; y < seed.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* o = out.ptr<uchar>(y);
+    for (int x = 0; x < seed.cols; ++x) o[x] = keep[l[x]] ? 255 : 0;
+  }
+  return out;
+}
+
+// Fills background components that do not touch the frame's border and
+// are small or tinted. Returns how many were filled.
+int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
+              cv::Mat* mask) {
+  cv::Mat labels, stats, centroids;
+  const cv::Mat background = *mask == 0;
+  const int n = cv::connectedComponentsWithStats(background, labels, stats,
+                                                 centroids, 4, CV_32S);
+  std::vector<double> sum(n, 0.0);
+  std::vector<uchar> touches(n, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const float* e = evidence.ptr<float>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      sum[l[x]] += e[x];
+      if (x == 0 || y == 0 || x == labels.cols - 1 || y == labels.rows - 1) {
+        touches[l[x]] = 1;
+      }
+    }
+  }
+  std::vector<uchar> fill(n, 0);
+  int filled = 0;
+  for (int i = 1; i < n; ++i) {
+    if (touches[i]) continue;
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const bool tinted = sum[i] / area >= options.hole_fill_distance;
+    if (area <= options.max_hole_px || tinted) {
+      fill[i] = 1;
+      ++filled;
+    }
+  }
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* m = mask->ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (l[x] > 0 && fill[l[x]]) m[x] = 255;
+    }
+  }
+  return filled;
+}
+
+// Outline pixels are mixed pixels (anti-aliasing, defocus): keep one only
+// when it is at least half as far from the background as the strongest
+// specimen pixel beside it, i.e. when the specimen covers most of it. One
+// pass, so a 1-2 pixel leg (whose pixels are each other's neighbours) stays.
+int TrimMixedOutline(const cv::Mat& evidence, cv::Mat* mask) {
+  const cv::Mat in = mask->clone();
+  int trimmed = 0;
+  for (int y = 0; y < in.rows; ++y) {
+    for (int x = 0; x < in.cols; ++x) {
+      if (!in.at<uchar>(y, x)) continue;
+      bool outline = false;
+      float strongest = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = y + dy, xx = x + dx;
+          if (yy < 0 || xx < 0 || yy >= in.rows || xx >= in.cols) continue;
+          if (!in.at<uchar>(yy, xx)) {
+            outline |= dx == 0 || dy == 0;
+          } else {
+            strongest = std::max(strongest, evidence.at<float>(yy, xx));
+          }
+        }
+      }
+      if (outline && evidence.at<float>(y, x) < 0.5f * strongest) {
+        mask->at<uchar>(y, x) = 0;
+        ++trimmed;
+      }
+    }
+  }
+  return trimmed;
+}
+
+// He, Sun and Tang's guided filter of `p` (CV_32F) with grey guide `I`.
+cv::Mat GuidedFilter(const cv::Mat& I, const cv::Mat& p, int radius,
+                     double epsilon) {
+  const cv::Size box(2 * radius + 1, 2 * radius + 1);
+  cv::Mat mean_i, mean_p, mean_ip, mean_ii;
+  cv::boxFilter(I, mean_i, CV_32F, box);
+  cv::boxFilter(p, mean_p, CV_32F, box);
+  cv::boxFilter(I.mul(p), mean_ip, CV_32F, box);
+  cv::boxFilter(I.mul(I), mean_ii, CV_32F, box);
+  const cv::Mat cov_ip = mean_ip - mean_i.mul(mean_p);
+  const cv::Mat var_i = mean_ii - mean_i.mul(mean_i);
+  const cv::Mat a = cov_ip / (var_i + epsilon);
+  const cv::Mat b = mean_p - a.mul(mean_i);
+  cv::Mat mean_a, mean_b;
+  cv::boxFilter(a, mean_a, CV_32F, box);
+  cv::boxFilter(b, mean_b, CV_32F, box);
+  return mean_a.mul(I) + mean_b;
+}
+
+}  // namespace
+
+bool MaskOptions::Check(std::string* error) const {
+  if (!background.Check(error)) return false;
+  if (!(grow_distance > 0 && seed_distance >= grow_distance)) {
+    *error = StrCat("mask.seed_distance = ", seed_distance,
+                    ", grow_distance = ", grow_distance,
+                    ": need 0 < grow_distance <= seed_distance");
+    return false;
+  }
+  if (!(min_noise_sigma > 0)) {
+    *error = StrCat("mask.min_noise_sigma = ", min_noise_sigma,
+                    ": must be positive (grey levels)");
+    return false;
+  }
+  if (!(shadow_min_brightness > 0 && shadow_min_brightness <= 1)) {
+    *error = StrCat("mask.shadow_min_brightness = ", shadow_min_brightness,
+                    ": use more than 0 and at most 1 (1: no shadows)");
+    return false;
+  }
+  if (!(texture_focus_ratio > 1) || !(hole_fill_distance > 0) ||
+      max_hole_px < 0) {
+    *error = StrCat("mask.texture_focus_ratio = ", texture_focus_ratio,
+                    ", hole_fill_distance = ", hole_fill_distance,
+                    ", max_hole_px = ", max_hole_px,
+                    ": need a ratio > 1, a distance > 0 and holes >= 0");
+    return false;
+  }
+  if (guided_radius < 0 || guided_radius > 20 || !(guided_epsilon > 0)) {
+    *error = StrCat("mask.guided_radius = ", guided_radius,
+                    ", guided_epsilon = ", guided_epsilon,
+                    ": use a radius 0 to 20 and epsilon > 0");
+    return false;
+  }
+  if (!(min_specimen_fraction >= 0 && min_specimen_fraction < 1)) {
+    *error = StrCat("mask.min_specimen_fraction = ", min_specimen_fraction,
+                    ": use 0 to 1");
+    return false;
+  }
+  return true;
+}
+
+MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
+                               const cv::Mat& empty_shot,
+                               const MaskOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), "mask: ", error);
+  Require(image.type() == CV_8UC3 && !image.empty(),
+          "mask: needs an 8-bit colour image");
+  Require(focus_ratio.empty() || (focus_ratio.type() == CV_32F &&
+                                  focus_ratio.size() == image.size()),
+          "mask: the focus map is not CV_32F of the image's size (",
+          focus_ratio.cols, "x", focus_ratio.rows, " vs ", image.cols, "x",
+          image.rows, "); restack the view or leave the focus map out");
+  const BackgroundModel background =
+      FitBackgroundModel(image, empty_shot, options.background);
+  const cv::Mat focus =
+      focus_ratio.empty() ? MeasureFocusRatio(image) : focus_ratio;
+  MaskResult result;
+  result.noise_sigma = background.noise_sigma;
+  result.evidence.create(image.size(), CV_32F);
+  cv::Mat textured = focus > options.texture_focus_ratio;
+  int shadows = 0;
+  cv::Vec3d inv;
+  for (int c = 0; c < 3; ++c) {
+    inv[c] = 1 / std::max(options.min_noise_sigma, background.noise_sigma[c]);
+  }
+#pragma omp parallel for schedule(static) reduction(+ : shadows)
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b* p = image.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* b = background.colour.ptr<cv::Vec3f>(y);
+    const uchar* t = textured.ptr<uchar>(y);
+    float* e = result.evidence.ptr<float>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      double total = 0, bb = 0, pb = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double d = (p[x][c] - b[x][c]) * inv[c];
+        total += d * d;
+        pb += p[x][c] * b[x][c];
+        bb += b[x][c] * b[x][c];
+      }
+      double evidence = std::sqrt(total / 3);
+      // Shadow: the background dimmed, same chromaticity, no texture.
+      const double brightness = bb > 0 ? pb / bb : 1;
+      if (!t[x] && brightness < 1 &&
+          brightness >= options.shadow_min_brightness) {
+        double chroma = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = (p[x][c] - brightness * b[x][c]) * inv[c];
+          chroma += d * d;
+        }
+        chroma = std::sqrt(chroma / 3);
+        if (chroma < options.grow_distance &&
+            evidence >= options.grow_distance) {
+          ++shadows;
+          evidence = chroma;
+        }
+      }
+      e[x] = static_cast<float>(evidence);
+    }
+  }
+  result.shadow_pixels = shadows;
+
+  const cv::Mat seed = result.evidence >= options.seed_distance;
+  // Sharp texture lowers the bar to grow (the focus window is wider than a
+  // leg, so texture alone would fatten thin parts).
+  const cv::Mat grow =
+      (result.evidence >= options.grow_distance) |
+      (textured & (result.evidence >= 0.5 * options.grow_distance));
+  cv::Mat mask = Hysteresis(seed, grow);
+  result.holes_filled = FillHoles(result.evidence, options, &mask);
+
+  if (options.guided_radius > 0) {
+    cv::Mat gray, p;
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    gray.convertTo(gray, CV_32F, 1.0 / 255);
+    mask.convertTo(p, CV_32F, 1.0 / 255);
+    const cv::Mat q =
+        GuidedFilter(gray, p, options.guided_radius, options.guided_epsilon);
+    // The filter may move the outline by a pixel where the image has an
+    // edge, but never removes seeds nor adds pixels without evidence.
+    mask = ((q > 0.5f) & grow) | seed | (mask & (q > 0.25f));
+  }
+  TrimMixedOutline(result.evidence, &mask);
+  result.mask = mask;
+  result.specimen_fraction =
+      static_cast<double>(cv::countNonZero(mask)) / mask.total();
+  Require(result.specimen_fraction >= options.min_specimen_fraction &&
+              result.specimen_fraction > 0,
+          "no specimen found: ", cv::countNonZero(mask),
+          " pixels differ from the background (is the view empty, or the "
+          "specimen the colour of the background?)");
+  return result;
+}
+
+}  // namespace ento3d

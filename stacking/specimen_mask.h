@@ -1,0 +1,70 @@
+// Specimen vs background for one view. The evidence of each pixel is its
+// colour distance to the background model (background_model.h) in units of
+// the noise; a pixel that is only darker than the background, with the
+// background's chromaticity and no sharp texture, is a shadow and counts by
+// its chromatic distance alone. Pixels with strong evidence seed the mask,
+// which grows by hysteresis through weaker evidence (and through sharp
+// texture, from the focus measure) — connectivity to a seed, not size, so a
+// 1-pixel antenna attached to the body survives while noise does not; holes
+// whose colour is tinted (translucent wing cells) are filled, clear
+// background holes between legs are not. A guided filter then snaps the
+// outline to the image's edges without removing seeded pixels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "stacking/background_model.h"
+
+namespace ento3d {
+
+struct MaskOptions {
+  BackgroundModelOptions background;
+  // Evidence (RMS colour distance over channels / noise sigma) that seeds
+  // the specimen, and that extends it from a seed.
+  double seed_distance = 8.0;
+  double grow_distance = 4.0;
+  // Least noise sigma assumed, in grey levels: a fused stack's background
+  // is averaged nearly noise-free, and faint defocus haloes must not count.
+  double min_noise_sigma = 2.0;
+  // A pixel darker than the background by at most this factor (0.4: 60 %
+  // darker), with its chromaticity, is a shadow candidate.
+  double shadow_min_brightness = 0.35;
+  // Focus ratio (focus measure / noise floor) from which a pixel is sharp
+  // texture: never a shadow, and grows the mask.
+  double texture_focus_ratio = 8.0;
+  // Holes in the mask are filled when their mean evidence reaches this (a
+  // tinted translucent membrane) or they are smaller than max_hole_px.
+  double hole_fill_distance = 1.6;
+  int max_hole_px = 16;
+  // Guided-filter refinement of the outline (radius in pixels, 0 off).
+  int guided_radius = 2;
+  double guided_epsilon = 0.01;
+  // Fewer specimen pixels than this fraction of the frame: the view shows
+  // no specimen (an error for that view).
+  double min_specimen_fraction = 1e-4;
+
+  bool Check(std::string* error) const;
+};
+
+struct MaskResult {
+  cv::Mat mask;      // CV_8U 255 specimen, 0 background
+  cv::Mat evidence;  // CV_32F colour distance / noise (shadows: chromatic)
+  cv::Vec3d noise_sigma;
+  double specimen_fraction = 0;
+  int holes_filled = 0;
+  int shadow_pixels = 0;  // candidates that were not taken as specimen
+};
+
+// `image`: CV_8UC3 (an all-in-focus view). `focus_ratio`: the stacking's
+// CV_32F best focus / noise floor, or empty to measure it on the image.
+// `empty_shot`: optional photograph of the empty background. Throws
+// OptionError for bad options, Error for mismatched inputs or a view in
+// which no specimen is found.
+MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
+                               const cv::Mat& empty_shot,
+                               const MaskOptions& options);
+
+}  // namespace ento3d

@@ -1,0 +1,150 @@
+#include "stacking/specimen_mask.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace ento3d {
+namespace {
+
+const cv::Size kSize(240, 180);
+
+// A background whose colour drifts across the frame (bluer to the right,
+// warmer at the top) under 15 % vignetting.
+cv::Mat Background() {
+  cv::Mat f(kSize, CV_32FC3);
+  for (int y = 0; y < kSize.height; ++y) {
+    for (int x = 0; x < kSize.width; ++x) {
+      const double u = (x - 120.0) / 120, v = (y - 90.0) / 120;
+      const double vignette = 1 - 0.15 * (u * u + v * v);
+      f.at<cv::Vec3f>(y, x) =
+          cv::Vec3f(static_cast<float>((190 + 20 * u) * vignette),
+                    static_cast<float>((195 - 5 * v) * vignette),
+                    static_cast<float>((200 - 15 * u + 10 * v) * vignette));
+    }
+  }
+  return f;
+}
+
+cv::Mat Finish(const cv::Mat& f) {
+  cv::Mat noise(kSize, CV_32FC3), out;
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 1.5);
+  cv::Mat(f + noise).convertTo(out, CV_8UC3);
+  return out;
+}
+
+// A textured body, a 1-pixel leg, a faint 1-pixel antenna, a translucent
+// wing outlined by a vein, and a soft shadow beside the body.
+struct Scene {
+  cv::Mat image;
+  cv::Mat body, leg, antenna, wing, shadow;  // CV_8U truth regions
+};
+
+Scene MakeScene() {
+  Scene s;
+  cv::Mat f = Background();
+  for (cv::Mat* m : {&s.body, &s.leg, &s.antenna, &s.wing, &s.shadow}) {
+    *m = cv::Mat::zeros(kSize, CV_8U);
+  }
+  cv::Mat shade(kSize, CV_32F, cv::Scalar(0));
+  cv::ellipse(shade, cv::Point(150, 132), cv::Size(40, 12), 0, 0, 360, 1.0,
+              cv::FILLED);
+  cv::GaussianBlur(shade, shade, cv::Size(), 4);
+  for (int y = 0; y < kSize.height; ++y) {
+    for (int x = 0; x < kSize.width; ++x) {
+      f.at<cv::Vec3f>(y, x) *= 1 - 0.35f * shade.at<float>(y, x);
+    }
+  }
+  s.shadow = shade > 0.3f;
+
+  // Wing membrane: 8 % darker and a little brown, inside a dark vein.
+  cv::ellipse(s.wing, cv::Point(75, 60), cv::Size(38, 16), -20, 0, 360, 255,
+              cv::FILLED);
+  cv::Mat tinted = f.mul(cv::Scalar(0.88, 0.92, 0.95));
+  tinted.copyTo(f, s.wing);
+  cv::ellipse(f, cv::Point(75, 60), cv::Size(38, 16), -20, 0, 360,
+              cv::Scalar(60, 60, 70), 1, cv::LINE_8);
+
+  // Body with texture.
+  cv::ellipse(s.body, cv::Point(120, 95), cv::Size(28, 18), 10, 0, 360, 255,
+              cv::FILLED);
+  cv::Mat texture(kSize, CV_32FC3);
+  cv::RNG rng(5);
+  rng.fill(texture, cv::RNG::UNIFORM, -25, 25);
+  cv::Mat body_colour = texture + cv::Scalar(40, 70, 110);
+  body_colour.copyTo(f, s.body);
+  // A dark 1-pixel leg and a faint 1-pixel antenna (25 grey levels).
+  cv::line(s.leg, cv::Point(140, 105), cv::Point(215, 165), 255, 1, cv::LINE_8);
+  cv::line(s.antenna, cv::Point(100, 82), cv::Point(30, 20), 255, 1,
+           cv::LINE_8);
+  f.setTo(cv::Scalar(50, 60, 70), s.leg);
+  cv::Mat faint = f - cv::Scalar(25, 25, 25);
+  faint.copyTo(f, s.antenna);
+  s.shadow.setTo(0, s.body | s.leg);
+  s.image = Finish(f);
+  return s;
+}
+
+double Recall(const cv::Mat& mask, const cv::Mat& truth) {
+  return static_cast<double>(cv::countNonZero(mask & truth)) /
+         cv::countNonZero(truth);
+}
+
+TEST(SpecimenMask, KeepsThinLegsAntennaeAndTranslucentWings) {
+  const Scene s = MakeScene();
+  const MaskResult r =
+      ComputeSpecimenMask(s.image, cv::Mat(), cv::Mat(), MaskOptions());
+  EXPECT_GT(Recall(r.mask, s.body), 0.99);
+  EXPECT_GT(Recall(r.mask, s.leg), 0.9);
+  EXPECT_GT(Recall(r.mask, s.antenna), 0.9);
+  EXPECT_GT(Recall(r.mask, s.wing), 0.9);
+}
+
+TEST(SpecimenMask, RejectsShadowAndBackgroundDrift) {
+  const Scene s = MakeScene();
+  const MaskResult r =
+      ComputeSpecimenMask(s.image, cv::Mat(), cv::Mat(), MaskOptions());
+  // Shadow pixels more than 3 pixels from the body and leg.
+  cv::Mat near;
+  cv::dilate(s.body | s.leg, near, cv::Mat(), cv::Point(-1, -1), 3);
+  const cv::Mat shadow = s.shadow & ~near;
+  ASSERT_GT(cv::countNonZero(shadow), 300);
+  EXPECT_LT(Recall(r.mask, shadow), 0.1);
+  // Background away from every part.
+  cv::Mat specimen = s.body | s.leg | s.antenna | s.wing;
+  cv::dilate(specimen, specimen, cv::Mat(), cv::Point(-1, -1), 3);
+  const cv::Mat background = ~specimen & ~s.shadow;
+  EXPECT_LT(Recall(r.mask, background), 0.005);
+}
+
+TEST(SpecimenMask, EmptyBackgroundShotAlsoWorks) {
+  const Scene s = MakeScene();
+  const cv::Mat empty = Finish(Background() * 1.05);  // brighter exposure
+  const MaskResult r =
+      ComputeSpecimenMask(s.image, cv::Mat(), empty, MaskOptions());
+  EXPECT_GT(Recall(r.mask, s.leg), 0.9);
+  EXPECT_GT(Recall(r.mask, s.body), 0.99);
+}
+
+TEST(SpecimenMask, AnAllBackgroundViewIsAnError) {
+  const cv::Mat empty = Finish(Background());
+  EXPECT_THROW(ComputeSpecimenMask(empty, cv::Mat(), cv::Mat(), MaskOptions()),
+               Error);
+}
+
+TEST(SpecimenMask, RejectsBadOptionsAndMismatchedFocusMaps) {
+  MaskOptions options;
+  options.grow_distance = 10;  // above seed_distance
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("grow_distance"), std::string::npos);
+  const Scene s = MakeScene();
+  EXPECT_THROW(ComputeSpecimenMask(s.image, cv::Mat(10, 10, CV_32F), cv::Mat(),
+                                   MaskOptions()),
+               Error);
+}
+
+}  // namespace
+}  // namespace ento3d
