@@ -40,3 +40,10 @@ foreach(name cloud_cleanup surface mesh_repair export measure landmarks
   ento3d_add_test(mesh ${name} SOURCES ${name}_test.cc
                   LIBS ento3d_mesh nlohmann_json::nlohmann_json)
 endforeach()
+
+# CGAL 5.5's Poisson_reconstruction_function binds a reference through a
+# null cell hint in its own header (Cell_hint::get); UBSan's null check
+# aborts on it although the value is never read. Only this file skips that
+# one check, in the Sanitize build only.
+set_source_files_properties(poisson_surface.cc PROPERTIES
+    COMPILE_OPTIONS "$<$<CONFIG:Sanitize>:-fno-sanitize=null>")
