@@ -1,7 +1,8 @@
 // Times the synthetic specimen renderer: the 60-view reference protocol at
-// 640x480, one view at the reference camera's 2736x1824, and focus slices
-// (ray casting plus thin-lens defocus). Prints a table: median of several
-// runs, peak memory, core count.
+// 640x480 all-in-focus and with the default focus sweep (1 mm rail steps
+// over the specimen's depth), and two views at the reference camera's
+// 2736x1824 (ray casting, thin-lens defocus and 8-bit finishing; no files).
+// Prints a table: median of several runs, peak memory, core count.
 //
 //   synth_render_bench [RUNS]     (default 3 runs per row)
 #include <sys/resource.h>
@@ -14,9 +15,11 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/rig_model.h"
+#include "synth/focus_sweep.h"
 #include "synth/render_defocus.h"
 #include "synth/render_sensor.h"
 #include "synth/render_view.h"
@@ -40,11 +43,22 @@ double PeakRssMiB() {
   return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
 }
 
+// User + system CPU seconds of this process so far: on a machine shared
+// with other jobs, CPU seconds / cores is what a quiet machine's wall time
+// would be.
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 // Runs `work` `runs` times; prints the median and the per-view time.
 void Row(const char* name, int runs, int views,
          const std::function<long()>& work) {
   std::vector<double> seconds;
   long rays = 0;
+  const double cpu_start = CpuSeconds();
   for (int i = 0; i < runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
     rays = work();
@@ -53,17 +67,57 @@ void Row(const char* name, int runs, int views,
             .count());
   }
   const double median = Median(seconds);
-  std::printf("%-44s %5d %10.3f %10.3f %9.2f %9.0f\n", name, runs, median,
-              median / views, rays / 1e6, PeakRssMiB());
+  std::printf("%-48s %5d %10.3f %10.3f %10.3f %9.2f %9.0f\n", name, runs,
+              median, median / views, (CpuSeconds() - cpu_start) / runs / views,
+              rays / 1e6, PeakRssMiB());
   std::fflush(stdout);
 }
 
-RigModel MakeRig(int width, int height, int slices) {
+RigModel MakeRig(int width, int height) {
   SynthRigOptions options;
   options.width = width;
   options.height = height;
-  options.slices = slices;
   return RigModel(MakeSynthRig(options));
+}
+
+// Renders, defocuses and finishes (to 8-bit) every slice of `views`.
+// With `spread_over` > 0, the sweep's slices stand for first, middle and
+// last of that many.
+long RenderSlices(const SpecimenRenderer& renderer, const RigModel& rig,
+                  const FocusSweep& sweep, const std::vector<RigView>& views,
+                  int spread_over) {
+  const Camera camera = rig.MakeCamera();
+  DefocusOptions defocus;
+  defocus.focus_distance_mm = sweep.focus_distance_mm;
+  long rays = 0;
+  for (const RigView& view : views) {
+    for (int k = 0; k < sweep.slices; ++k) {
+      const int s = spread_over > 0
+                        ? k * (spread_over - 1) / std::max(1, sweep.slices - 1)
+                        : k;
+      const Rigid3 lamp = rig.CamFromWorld(view, 0);
+      const RenderedView v =
+          renderer.Render(camera, rig.CamFromWorld(view, s), &lamp);
+      FinishImage(ApplyDefocus(v.color, v.DepthOfCoveredPixels(),
+                               camera.MeanFocalLength(), defocus, kBackground),
+                  {}, view.index * 100 + s);
+      rays += v.rays;
+    }
+  }
+  return rays;
+}
+
+// Renders and finishes the all-in-focus image of every view.
+long RenderSharp(const SpecimenRenderer& renderer, const RigModel& rig,
+                 const std::vector<RigView>& views) {
+  const Camera camera = rig.MakeCamera();
+  long rays = 0;
+  for (const RigView& view : views) {
+    const RenderedView v = renderer.Render(camera, rig.CamFromWorld(view));
+    FinishImage(v.color, {}, view.index);
+    rays += v.rays;
+  }
+  return rays;
 }
 
 }  // namespace
@@ -72,8 +126,8 @@ int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   std::printf("synth_render_bench: %u hardware threads, %d runs per row\n",
               std::thread::hardware_concurrency(), runs);
-  std::printf("%-44s %5s %10s %10s %9s %9s\n", "case", "runs", "median_s",
-              "per_view_s", "Mrays", "peak_MiB");
+  std::printf("%-48s %5s %10s %10s %10s %9s %9s\n", "case", "runs", "median_s",
+              "per_view_s", "cpu_s/view", "Mrays", "peak_MiB");
 
   Specimen specimen;
   std::unique_ptr<SpecimenRenderer> renderer;
@@ -85,64 +139,42 @@ int main(int argc, char** argv) {
   std::printf("  (%zu triangles, %zu primitives)\n", specimen.NumTriangles(),
               specimen.primitives.size());
 
-  const RigModel small = MakeRig(640, 480, 10);
-  const Camera small_camera = small.MakeCamera();
-  Row("render 60 views 640x480 (sharp)", runs, 60, [&] {
-    long rays = 0;
-    for (const RigView& view : small.views()) {
-      rays += renderer->Render(small_camera, small.CamFromWorld(view)).rays;
+  const TriangleMesh mesh = specimen.Mesh();
+  for (const auto& [width, height] : {std::pair{640, 480}, {2736, 1824}}) {
+    const RigModel rig = MakeRig(width, height);
+    const FocusSweep sweep = PlanFocusSweep(rig, mesh.vertices, 0, 1.0);
+    std::printf("  %dx%d: default sweep %d slices of 1 mm (depth %.1f mm)\n",
+                width, height, sweep.slices,
+                sweep.far_depth_mm - sweep.near_depth_mm);
+    const bool large = width > 1000;
+    const std::string size =
+        std::to_string(width) + "x" + std::to_string(height);
+    // All 60 views sharp at 640x480; one side view at full size.
+    std::vector<RigView> views = rig.views();
+    if (large) views = {rig.views()[25]};
+    Row((std::to_string(views.size()) + " views " + size + " all-in-focus")
+            .c_str(),
+        large ? 1 : runs, static_cast<int>(views.size()),
+        [&] { return RenderSharp(*renderer, rig, views); });
+    // Slices: three views (side, front, top tilt) at 640x480, each with the
+    // whole sweep; at full size one side view's first, middle and last
+    // slice (the per-view column is then per slice).
+    FocusSweep part = sweep;
+    std::vector<RigView> slice_views = {rig.views()[25], rig.views()[20],
+                                        rig.views()[45]};
+    int unit = 3;
+    if (large) {
+      slice_views = {rig.views()[25]};
+      part.slices = 3;
     }
-    return rays;
-  });
-  Row("render+finish 60 views 640x480 (to 8-bit)", runs, 60, [&] {
-    long rays = 0;
-    for (const RigView& view : small.views()) {
-      const RenderedView v =
-          renderer->Render(small_camera, small.CamFromWorld(view));
-      FinishImage(v.color, {}, view.index);
-      rays += v.rays;
-    }
-    return rays;
-  });
-
-  DefocusOptions defocus;
-  defocus.focus_distance_mm = SynthFocusDistance(small.config());
-  const RigView& side = small.views()[25];
-  Row("10 slices of 1 view 640x480 (render+defocus)", runs, 1, [&] {
-    long rays = 0;
-    for (int s = 0; s < 10; ++s) {
-      const RenderedView v =
-          renderer->Render(small_camera, small.CamFromWorld(side, s));
-      ApplyDefocus(v.color, v.depth, small_camera.MeanFocalLength(), defocus,
-                   kBackground);
-      rays += v.rays;
-    }
-    return rays;
-  });
-
-  const RigModel large = MakeRig(2736, 1824, 10);
-  const Camera large_camera = large.MakeCamera();
-  const RigView& large_side = large.views()[25];
-  RenderedView large_view;
-  Row("render 1 view 2736x1824 (sharp)", runs, 1, [&] {
-    large_view = renderer->Render(large_camera, large.CamFromWorld(large_side));
-    return large_view.rays;
-  });
-  Row("defocus 1 slice 2736x1824", runs, 1, [&] {
-    ApplyDefocus(large_view.color, large_view.depth,
-                 large_camera.MeanFocalLength(), defocus, kBackground);
-    return 0L;
-  });
-  Row("10 slices of 1 view 2736x1824 (render+defocus)", 1, 1, [&] {
-    long rays = 0;
-    for (int s = 0; s < 10; ++s) {
-      const RenderedView v =
-          renderer->Render(large_camera, large.CamFromWorld(large_side, s));
-      ApplyDefocus(v.color, v.depth, large_camera.MeanFocalLength(), defocus,
-                   kBackground);
-      rays += v.rays;
-    }
-    return rays;
-  });
+    Row((std::to_string(slice_views.size()) + " views " + size + " x " +
+         std::to_string(part.slices) +
+         (large ? " slices (per slice)" : " slices (per view)"))
+            .c_str(),
+        1, unit, [&] {
+          return RenderSlices(*renderer, rig, part, slice_views,
+                              large ? sweep.slices : 0);
+        });
+  }
   return 0;
 }

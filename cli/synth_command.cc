@@ -16,14 +16,15 @@ struct SynthCommandOptions {
   std::string views = "3x20";  // tilts x pans
   int width = SynthRigOptions{}.width;
   int height = SynthRigOptions{}.height;
-  int slices = SynthRigOptions{}.slices;  // focus slices per view
-  double perturb = 0.0;                   // scale of the true rig's deviation
-  uint32_t seed = 1;                      // specimen, perturbation and noise
-  std::string texture = "normal";         // normal | weak
-  bool glossy = false;                    // specular highlights
-  bool with_masks = false;                // also write the true masks to masks/
-  bool contact_sheet = false;  // report/contact_sheet.png, focus_stack.png
-  bool force = false;          // write into a non-empty folder
+  int slices = SynthRigOptions{}.slices;  // focus slices per view; 0: auto
+  double rail_step_mm = SynthRigOptions{}.rail_step_mm;  // between slices
+  double perturb = 0.0;            // scale of the true rig's deviation
+  uint32_t seed = 1;               // specimen, perturbation and noise
+  std::string texture = "normal";  // normal | weak
+  bool glossy = false;             // specular highlights
+  bool with_masks = false;         // also write the true masks to masks/
+  bool contact_sheet = false;      // report/contact_sheet.png, focus_stack.png
+  bool force = false;              // write into a non-empty folder
 };
 
 // "3x20" -> 3 tilts, 20 pans.
@@ -50,6 +51,7 @@ void RunSynthCommand(const SynthCommandOptions& c) {
   options.rig.width = c.width;
   options.rig.height = c.height;
   options.rig.slices = c.slices;
+  options.rig.rail_step_mm = c.rail_step_mm;
   options.perturb = c.perturb;
   options.seed = c.seed;
   Require<OptionError>(c.texture == "normal" || c.texture == "weak",
@@ -87,9 +89,15 @@ void AddSynthCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--height", options->height, "Image height in pixels")
       ->capture_default_str();
-  cmd->add_option("--slices", options->slices,
-                  "Focus slices per view (raw/NAME_sKK.png, thin-lens defocus, "
-                  "sweeping the specimen); 1 writes sharp images to images/")
+  cmd->add_option(
+         "--slices", options->slices,
+         "Focus slices per view (raw/NAME_sKK.png, thin-lens defocus); "
+         "0 takes as many as the specimen's depth over all views "
+         "needs at the rail step, so every point is within half a "
+         "step of a focal plane; 1 writes sharp images to images/")
+      ->capture_default_str();
+  cmd->add_option("--rail-step", options->rail_step_mm,
+                  "Camera step along the rail between slices, mm")
       ->capture_default_str();
   cmd->add_option("--perturb", options->perturb,
                   "Scale of the true rig's deviation from the nominal rig.yaml "

@@ -3,6 +3,7 @@
 
 # --- scene and renderer (synth/scene*, synth/render*, synth/specimen_folder*)
 set(SYNTH_RENDER_SOURCES
+  focus_sweep.cc
   render_bvh.cc
   render_contact_sheet.cc
   render_defocus.cc
@@ -14,6 +15,7 @@ set(SYNTH_RENDER_SOURCES
   scene_shapes.cc
   scene_specimen.cc
   specimen_folder.cc
+  specimen_measures.cc
 )
 # --- metrics (synth/metrics*, synth/*_metrics*)
 set(SYNTH_METRICS_SOURCES
@@ -23,7 +25,6 @@ set(SYNTH_METRICS_SOURCES
   mask_metrics.cc
   mesh_distance.cc
   mesh_metrics.cc
-  mesh_topology.cc
   metric_stats.cc
   metrics_json.cc
   metrics_table.cc
@@ -37,7 +38,7 @@ add_library(ento3d_synth ${SYNTH_RENDER_SOURCES} ${SYNTH_METRICS_SOURCES} truth_
 target_link_libraries(ento3d_synth PUBLIC ento3d_core opencv_imgproc PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 
 # --- tests: renderer
-foreach(name scene_specimen render_view render_defocus scene_rig specimen_folder)
+foreach(name scene_specimen render_view render_defocus scene_rig specimen_folder focus_sweep specimen_measures)
   ento3d_add_test(synth ${name} SOURCES ${name}_test.cc LIBS ento3d_synth)
 endforeach()
 # --- tests: metrics
@@ -45,7 +46,6 @@ ento3d_add_test(synth metric_stats SOURCES metric_stats_test.cc LIBS ento3d_synt
 ento3d_add_test(synth mesh_distance SOURCES mesh_distance_test.cc LIBS ento3d_synth)
 ento3d_add_test(synth surface_sampling SOURCES surface_sampling_test.cc LIBS ento3d_synth)
 ento3d_add_test(synth cloud_metrics SOURCES cloud_metrics_test.cc LIBS ento3d_synth)
-ento3d_add_test(synth mesh_topology SOURCES mesh_topology_test.cc LIBS ento3d_synth)
 ento3d_add_test(synth mesh_metrics SOURCES mesh_metrics_test.cc LIBS ento3d_synth)
 ento3d_add_test(synth pose_metrics SOURCES pose_metrics_test.cc LIBS ento3d_synth)
 ento3d_add_test(synth image_metrics SOURCES image_metrics_test.cc LIBS ento3d_synth)

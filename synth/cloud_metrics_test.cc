@@ -4,7 +4,7 @@
 
 #include "core/camera.h"
 #include "core/error.h"
-#include "synth/metrics_test_util.h"
+#include "core/test_meshes.h"
 
 namespace ento3d {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "synth/metrics_test_util.h"
+#include "core/test_meshes.h"
 #include "synth/point_kd_tree.h"
 
 namespace ento3d {

@@ -22,6 +22,15 @@ bool MeshMetricsOptions::Check(std::string* error) const {
   return sampling.Check(error);
 }
 
+MeshShape DescribeMeshShape(const TriangleMesh& mesh,
+                            bool weld_identical_vertices) {
+  MeshShape shape;
+  shape.topology = AnalyzeTopology(mesh, weld_identical_vertices);
+  shape.area_mm2 = mesh.SurfaceArea();
+  shape.signed_volume_mm3 = SignedVolume(mesh);
+  return shape;
+}
+
 MeshMetrics EvaluateMesh(const TriangleMesh& estimate,
                          const TriangleMesh& truth,
                          const MeshMetricsOptions& options) {
@@ -32,8 +41,8 @@ MeshMetrics EvaluateMesh(const TriangleMesh& estimate,
   Require(!truth.faces.empty(), "mesh metrics: the true mesh has no faces");
   MeshMetrics metrics;
   metrics.estimate =
-      AnalyzeTopology(estimate, options.merge_duplicate_vertices);
-  metrics.truth = AnalyzeTopology(truth, options.merge_duplicate_vertices);
+      DescribeMeshShape(estimate, options.merge_duplicate_vertices);
+  metrics.truth = DescribeMeshShape(truth, options.merge_duplicate_vertices);
 
   const SurfaceSamples estimate_samples =
       SampleSurface(estimate, options.sampling);

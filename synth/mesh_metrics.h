@@ -7,12 +7,24 @@
 #include <string>
 #include <vector>
 
+#include "core/mesh_topology.h"
 #include "core/point_cloud.h"
-#include "synth/mesh_topology.h"
 #include "synth/metric_stats.h"
 #include "synth/surface_sampling.h"
 
 namespace ento3d {
+
+// A mesh's topology with its area and signed volume (a volume only when
+// the topology is watertight; positive when the faces point outward).
+struct MeshShape {
+  MeshTopology topology;
+  double area_mm2 = 0.0;
+  double signed_volume_mm3 = 0.0;
+};
+
+// With `weld_identical_vertices` for triangle soups (see AnalyzeTopology).
+MeshShape DescribeMeshShape(const TriangleMesh& mesh,
+                            bool weld_identical_vertices);
 
 struct MeshMetricsOptions {
   // Thresholds tau in millimetres for precision / completeness / F-score.
@@ -36,9 +48,9 @@ struct MeshMetrics {
   std::vector<ThresholdScores> scores;  // one per threshold
   size_t estimate_samples = 0;
   size_t truth_samples = 0;
-  MeshTopology estimate;  // of the reconstructed mesh
-  MeshTopology truth;     // of the true mesh
-  double seconds = 0.0;   // wall time
+  MeshShape estimate;    // of the reconstructed mesh
+  MeshShape truth;       // of the true mesh
+  double seconds = 0.0;  // wall time
 };
 
 // Throws OptionError for bad options and Error when either mesh has no

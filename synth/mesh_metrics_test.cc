@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
-#include "synth/metrics_test_util.h"
+#include "core/test_meshes.h"
 
 namespace ento3d {
 namespace {

@@ -36,19 +36,21 @@ json ScoresJson(const std::vector<ThresholdScores>& scores) {
   return out;
 }
 
-json TopologyJson(const MeshTopology& t) {
-  return {{"vertices", t.num_vertices},
-          {"faces", t.num_faces},
+json TopologyJson(const MeshShape& m) {
+  const MeshTopology& t = m.topology;
+  return {{"vertices", t.vertices},
+          {"faces", t.faces},
           {"degenerate_faces", t.degenerate_faces},
-          {"edges", t.num_edges},
-          {"boundary_edges", t.boundary_edges},
-          {"nonmanifold_edges", t.nonmanifold_edges},
+          {"edges", t.edges},
+          {"boundary_edges", t.border_edges},
+          {"nonmanifold_edges", t.non_manifold_edges},
+          {"nonmanifold_vertices", t.non_manifold_vertices},
           {"inconsistent_edges", t.inconsistent_edges},
           {"components", t.components},
-          {"watertight", t.watertight},
-          {"area_mm2", t.area_mm2},
-          {"signed_volume_mm3", t.signed_volume_mm3},
-          {"volume_valid", t.watertight}};
+          {"watertight", t.IsWatertight()},
+          {"area_mm2", m.area_mm2},
+          {"signed_volume_mm3", m.signed_volume_mm3},
+          {"volume_valid", t.IsWatertight()}};
 }
 
 json MaskScoresJson(const MaskScores& s) {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "synth/metrics_test_util.h"
+#include "core/test_meshes.h"
 
 namespace ento3d {
 namespace {

@@ -35,13 +35,15 @@ std::string StatsHeader(const char* first) {
                 "median", "rms", "max");
 }
 
-std::string TopologyRow(const char* name, const MeshTopology& t) {
+std::string TopologyRow(const char* name, const MeshShape& m) {
+  const MeshTopology& t = m.topology;
+  const bool closed = t.IsWatertight();
   return Format("%-9s %9zu %9zu %6zu %6zu %6zu %5zu %4s %12.4f ", name,
-                t.num_vertices, t.num_faces, t.boundary_edges,
-                t.nonmanifold_edges, t.inconsistent_edges, t.components,
-                t.watertight ? "yes" : "no", t.area_mm2) +
-         (t.watertight ? Format("%12.4f", t.signed_volume_mm3)
-                       : Format("%12s", "(open)")) +
+                t.vertices, t.faces, t.border_edges, t.non_manifold_edges,
+                t.inconsistent_edges, t.components, closed ? "yes" : "no",
+                m.area_mm2) +
+         (closed ? Format("%12.4f", m.signed_volume_mm3)
+                 : Format("%12s", "(open)")) +
          "\n";
 }
 

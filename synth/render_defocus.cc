@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/error.h"
@@ -69,6 +70,16 @@ double CircleOfConfusionPx(double depth_mm, double focal_length_px,
   const double aperture_mm = o.lens_focal_length_mm / o.f_number;
   return focal_length_px * aperture_mm *
          std::abs(1.0 / o.focus_distance_mm - 1.0 / depth_mm);
+}
+
+double DepthOfFieldMm(double focal_length_px, const DefocusOptions& o,
+                      double max_coc_px) {
+  // |1/F - 1/z| <= c / (focal_px * aperture) on both sides of F.
+  const double aperture_mm = o.lens_focal_length_mm / o.f_number;
+  const double k = max_coc_px / (focal_length_px * aperture_mm);
+  const double inverse_focus = 1.0 / o.focus_distance_mm;
+  if (k >= inverse_focus) return std::numeric_limits<double>::infinity();
+  return 1.0 / (inverse_focus - k) - 1.0 / (inverse_focus + k);
 }
 
 cv::Mat ApplyDefocus(const cv::Mat& sharp, const cv::Mat& depth_mm,

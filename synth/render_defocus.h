@@ -32,6 +32,11 @@ struct DefocusOptions {
 double CircleOfConfusionPx(double depth_mm, double focal_length_px,
                            const DefocusOptions& options);
 
+// Depth range around options.focus_distance_mm whose circle of confusion is
+// at most `max_coc_px` pixels wide (infinite beyond the hyperfocal case).
+double DepthOfFieldMm(double focal_length_px, const DefocusOptions& options,
+                      double max_coc_px);
+
 // Blurs `sharp` (CV_32FC3) by the circle of confusion of each pixel's depth
 // in `depth_mm` (CV_32F, 0 = background of colour `background`). Returns a
 // new CV_32FC3 image. Throws OptionError for bad options or mismatched

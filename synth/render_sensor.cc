@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/error.h"
 #include "synth/scene_noise.h"
 
@@ -23,6 +25,13 @@ bool SensorOptions::Check(std::string* error) const {
     }
     return false;
   }
+  if (!(low_pass_sigma_px >= 0 && low_pass_sigma_px <= 5)) {
+    if (error) {
+      *error = StrCat("sensor.low_pass_sigma_px = ", low_pass_sigma_px,
+                      ": must lie in [0, 5]");
+    }
+    return false;
+  }
   return true;
 }
 
@@ -32,6 +41,15 @@ cv::Mat FinishImage(const cv::Mat& linear_rgb, const SensorOptions& options,
                        "FinishImage: expects a CV_32FC3 image");
   std::string error;
   if (!options.Check(&error)) throw OptionError(error);
+  // A new buffer: blurring into linear_rgb's would change the caller's image.
+  cv::Mat filtered;
+  if (options.low_pass_sigma_px <= 0) {
+    filtered = linear_rgb;
+  } else {
+    cv::GaussianBlur(linear_rgb, filtered, cv::Size(),
+                     options.low_pass_sigma_px, options.low_pass_sigma_px,
+                     cv::BORDER_REPLICATE);
+  }
   const int width = linear_rgb.cols, height = linear_rgb.rows;
   cv::Mat out(height, width, CV_8UC3);
   const double cx = 0.5 * width, cy = 0.5 * height;
@@ -42,7 +60,7 @@ cv::Mat FinishImage(const cv::Mat& linear_rgb, const SensorOptions& options,
       const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
       const double gain =
           1.0 - options.vignetting * (dx * dx + dy * dy) / corner2;
-      const cv::Vec3f& c = linear_rgb.at<cv::Vec3f>(y, x);
+      const cv::Vec3f& c = filtered.at<cv::Vec3f>(y, x);
       cv::Vec3b& o = out.at<cv::Vec3b>(y, x);
       for (int k = 0; k < 3; ++k) {
         // Sum of four uniform bytes of one hash (Irwin-Hall): close to a

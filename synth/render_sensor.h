@@ -1,5 +1,6 @@
 // What the lens and sensor add to a rendered (linear, noise-free) image:
-// vignetting and mild noise, then 8-bit quantisation. Applied after defocus
+// an optical low-pass filter, vignetting and mild noise, then 8-bit
+// quantisation. Applied after defocus
 // (both are effects of the lens and sensor, not of the scene).
 #pragma once
 
@@ -15,6 +16,11 @@ struct SensorOptions {
   double vignetting = 0.15;
   // Standard deviation of the Gaussian pixel noise, in 8-bit levels.
   double noise_sigma = 1.5;
+  // Gaussian sigma, in pixels, of the sensor's optical low-pass filter (the
+  // reference camera has one): images are band-limited as real ones are,
+  // so that they can be resampled (slice registration) without aliasing
+  // errors. 0 disables it.
+  double low_pass_sigma_px = 0.6;
 
   bool Check(std::string* error) const;
 };

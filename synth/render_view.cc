@@ -148,7 +148,10 @@ void SpecimenRenderer::TraceSample(const ViewSetup& view,
     Eigen::Vector3f albedo;
     float opacity = 1.0f;
     if (prim.part == SpecimenPart::kWing) {
-      opacity = WingOpacity(prim, so, point, footprint, &albedo);
+      // A ray crosses both faces of the wing's slab: each takes its share
+      // so that the two together give the membrane's opacity.
+      opacity = 1.0f - std::sqrt(1.0f - WingOpacity(prim, so, point, footprint,
+                                                    &albedo));
     } else {
       albedo = SurfaceAlbedo(prim, so, point, footprint);
     }
@@ -172,8 +175,31 @@ void SpecimenRenderer::TraceSample(const ViewSetup& view,
   sample->color += transmittance * options_.background;
 }
 
+cv::Mat RenderedView::DepthOfCoveredPixels() const {
+  cv::Mat out = depth.clone();
+  for (int y = 0; y < depth.rows; ++y) {
+    for (int x = 0; x < depth.cols; ++x) {
+      if (depth.at<float>(y, x) > 0 || !(coverage.at<float>(y, x) > 0)) {
+        continue;
+      }
+      float nearest = 0;
+      for (int v = std::max(0, y - 1); v <= std::min(depth.rows - 1, y + 1);
+           ++v) {
+        for (int u = std::max(0, x - 1); u <= std::min(depth.cols - 1, x + 1);
+             ++u) {
+          const float d = depth.at<float>(v, u);
+          if (d > 0 && (nearest == 0 || d < nearest)) nearest = d;
+        }
+      }
+      out.at<float>(y, x) = nearest;
+    }
+  }
+  return out;
+}
+
 RenderedView SpecimenRenderer::Render(const Camera& camera,
-                                      const Rigid3& cam_from_world) const {
+                                      const Rigid3& cam_from_world,
+                                      const Rigid3* lamp_cam_from_world) const {
   camera.CheckOrThrow("render");
   const int width = camera.width, height = camera.height;
   ViewSetup view;
@@ -183,7 +209,9 @@ RenderedView SpecimenRenderer::Render(const Camera& camera,
   view.world_from_cam = world_from_cam.cast<float>();
   const Eigen::Vector3d centre = cam_from_world.Centre();
   view.centre = centre.cast<float>();
-  view.lamp = (world_from_cam * options_.lamp_in_cam.cast<double>() + centre)
+  const Rigid3& lamp_mount =
+      lamp_cam_from_world ? *lamp_cam_from_world : cam_from_world;
+  view.lamp = (lamp_mount.Inverse() * options_.lamp_in_cam.cast<double>())
                   .cast<float>();
   view.footprint_per_depth = static_cast<float>(1.0 / camera.MeanFocalLength());
 

@@ -42,8 +42,9 @@ struct RenderOptions {
   // Blinn-Phong highlight strength and exponent, for glossy specimens.
   float specular = 0.45f;
   float shininess = 60.0f;
-  // Wing layers a ray passes through before it stops.
-  int max_layers = 6;
+  // Surfaces a ray passes through before it stops (each wing is a closed
+  // slab: two surfaces).
+  int max_layers = 8;
 
   bool Check(std::string* error) const;
 };
@@ -56,6 +57,12 @@ struct RenderedView {
   cv::Mat labels;    // CV_8U, SpecimenPart; 0 where mask is 0
   cv::Mat coverage;  // CV_32F, share of the pixel's samples on the specimen
   long rays = 0;     // rays cast, for statistics
+
+  // `depth` extended to the pixels the specimen covers only partly (mask 0,
+  // coverage > 0), from their nearest neighbour's depth: the defocus must
+  // spread their share of specimen light too, or thin parts lose their
+  // anti-aliased edges.
+  cv::Mat DepthOfCoveredPixels() const;
 };
 
 class SpecimenRenderer {
@@ -68,7 +75,13 @@ class SpecimenRenderer {
   // Renders one view. Depth and labels are those of the pixel centre's ray;
   // where the centre misses but the pixel is covered, of the covered sample
   // nearest to the centre. Throws OptionError for an invalid camera.
-  RenderedView Render(const Camera& camera, const Rigid3& cam_from_world) const;
+  // The lamp sits at options.lamp_in_cam in the frame of
+  // `lamp_cam_from_world` (default: the camera itself); focus slices pass
+  // the reference slice's pose, so the lamp stays on the rig while the
+  // camera moves along the rail and the slices differ only by focus and
+  // magnification.
+  RenderedView Render(const Camera& camera, const Rigid3& cam_from_world,
+                      const Rigid3* lamp_cam_from_world = nullptr) const;
 
   const Specimen& specimen() const { return specimen_; }
   const RenderOptions& options() const { return options_; }

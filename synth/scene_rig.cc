@@ -1,5 +1,7 @@
 #include "synth/scene_rig.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "synth/scene_noise.h"
 
@@ -29,17 +31,15 @@ bool SynthRigOptions::Check(std::string* error) const {
     return fail(
         StrCat("distance_mm = ", distance_mm, ": must lie in [10, 2000]"));
   }
-  if (slices < 1 || slices > 100) {
-    return fail(StrCat("slices = ", slices, ": must lie in [1, 100]"));
+  if (slices < 0 || slices > 100) {
+    return fail(StrCat("slices = ", slices,
+                       ": must lie in [0, 100] (0: from the depth range)"));
   }
-  if (!(sweep_depth_mm > 0) || !(rail_step_mm >= 0)) {
-    return fail("sweep_depth_mm must be positive and rail_step_mm >= 0");
+  if (!(rail_step_mm > 0)) {
+    return fail(StrCat("rail_step_mm = ", rail_step_mm, ": must be positive"));
   }
-  const double step = rail_step_mm > 0
-                          ? rail_step_mm
-                          : (slices > 1 ? sweep_depth_mm / (slices - 1) : 0.0);
-  if (step * (slices - 1) >= 0.5 * distance_mm) {
-    return fail(StrCat(slices, " slices of ", step,
+  if (rail_step_mm * (slices - 1) >= 0.5 * distance_mm) {
+    return fail(StrCat(slices, " slices of ", rail_step_mm,
                        " mm would move the camera more than half way to the "
                        "specimen (distance ",
                        distance_mm, " mm)"));
@@ -56,11 +56,7 @@ RigConfig MakeSynthRig(const SynthRigOptions& options) {
   rig.camera.pixel_size_mm =
       kReferencePixelSizeMm * kReferenceWidth / options.width;
   rig.geometry.distance_mm = options.distance_mm;
-  rig.geometry.rail_step_mm =
-      options.rail_step_mm > 0
-          ? options.rail_step_mm
-          : (options.slices > 1 ? options.sweep_depth_mm / (options.slices - 1)
-                                : RigGeometry{}.rail_step_mm);
+  rig.geometry.rail_step_mm = options.rail_step_mm;
   RigAcquisition& a = rig.acquisition;
   a.tilts_deg.clear();
   for (int t = 0; t < options.tilt_count; ++t) {
@@ -71,7 +67,7 @@ RigConfig MakeSynthRig(const SynthRigOptions& options) {
   a.pan_count = options.pan_count;
   a.first_pan_deg = 0.0;
   a.pan_step_deg = 360.0 / options.pan_count;
-  a.focus_slices = options.slices;
+  a.focus_slices = std::max(1, options.slices);
   a.reference_slice = 0;
   if (!rig.Check(&error)) throw OptionError("synth rig: " + error);
   return rig;
@@ -110,12 +106,6 @@ RigConfig PerturbRig(const RigConfig& nominal, double scale, uint32_t seed,
                       " gives an invalid rig: " + error);
   }
   return rig;
-}
-
-double SynthFocusDistance(const RigConfig& rig) {
-  const int slices = rig.acquisition.focus_slices;
-  return rig.geometry.distance_mm -
-         0.5 * (slices - 1) * rig.geometry.rail_step_mm;
 }
 
 }  // namespace ento3d

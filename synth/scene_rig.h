@@ -23,14 +23,12 @@ struct SynthRigOptions {
   // lens gives a 34.6 mm wide field, so a 15 mm body fills about 43 % of the
   // width and legs and antennae about 55-60 %.
   double distance_mm = 100.0;
-  // Focus slices per view (the rig's default acquisition.focus_slices).
-  int slices = RigAcquisition{}.focus_slices;
-  // Depth the focal plane sweeps over the slices, centred on the rotation
-  // centre (the default specimen's length, its largest depth extent).
-  double sweep_depth_mm = 15.0;
-  // Camera step along the rail between slices; 0 = sweep_depth_mm /
-  // (slices - 1), so that the slices sweep the specimen.
-  double rail_step_mm = 0.0;
+  // Focus slices per view; 0 = as many as the specimen's depth range needs
+  // (PlanFocusSweep in synth/focus_sweep.h), which MakeSynthRig leaves at 1
+  // for the caller to set.
+  int slices = 0;
+  // Camera step along the rail between slices (the rig's 1 mm default).
+  double rail_step_mm = RigGeometry{}.rail_step_mm;
 
   bool Check(std::string* error) const;
 };
@@ -61,11 +59,5 @@ struct RigPerturbation {
 // The true rig for a nominal one; scale 0 returns it unchanged. Seeded.
 RigConfig PerturbRig(const RigConfig& nominal, double scale, uint32_t seed,
                      const RigPerturbation& perturbation = {});
-
-// Distance from the camera to the plane in focus: fixed relative to the
-// camera, chosen so that over the slices the focal plane sweeps from
-// (slices - 1) / 2 rail steps in front of the rotation centre to as far
-// behind it.
-double SynthFocusDistance(const RigConfig& rig);
 
 }  // namespace ento3d

@@ -46,19 +46,14 @@ TEST(SynthRigTest, ReferenceProtocolAndFieldOfView) {
   EXPECT_NEAR(15.0 / field, 0.43, 0.03);
 }
 
-TEST(SynthRigTest, SlicesSweepTheSpecimen) {
+TEST(SynthRigTest, RailStepDefaultsToOneMillimetre) {
   SynthRigOptions o;
-  o.slices = 10;
+  EXPECT_EQ(o.slices, 0);  // from the specimen's depth range
   const RigConfig rig = MakeSynthRig(o);
-  EXPECT_NEAR(rig.geometry.rail_step_mm, 15.0 / 9, 1e-12);
-  // The focal plane sits 7.5 mm in front of the centre at slice 0 and 7.5 mm
-  // behind it at the last slice.
-  const double focus = SynthFocusDistance(rig);
-  EXPECT_NEAR(rig.geometry.distance_mm - focus, 7.5, 1e-9);
-  EXPECT_NEAR(rig.geometry.distance_mm - 9 * rig.geometry.rail_step_mm - focus,
-              -7.5, 1e-9);
-  o.slices = 1;
-  EXPECT_DOUBLE_EQ(SynthFocusDistance(MakeSynthRig(o)), 100.0);
+  EXPECT_DOUBLE_EQ(rig.geometry.rail_step_mm, 1.0);
+  EXPECT_EQ(rig.acquisition.focus_slices, 1);  // set later by the sweep
+  o.slices = 7;
+  EXPECT_EQ(MakeSynthRig(o).acquisition.focus_slices, 7);
 }
 
 TEST(SynthRigTest, PerturbationMovesPosesByTheExpectedAmount) {
@@ -104,7 +99,10 @@ TEST(SynthRigTest, CheckRejectsBadOptions) {
   o.width = 8;
   EXPECT_FALSE(o.Check(&error));
   o = SynthRigOptions{};
-  o.slices = 0;
+  o.slices = -1;
+  EXPECT_FALSE(o.Check(&error));
+  o = SynthRigOptions{};
+  o.rail_step_mm = 0;
   EXPECT_FALSE(o.Check(&error));
   o = SynthRigOptions{};
   o.slices = 40;

@@ -185,31 +185,56 @@ TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& points,
   return mesh;
 }
 
-TriangleMesh MakePlateMesh(const Eigen::Vector3d& origin,
-                           const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                           double length,
-                           const std::function<double(double)>& half_width,
-                           const std::function<double(double)>& centre,
-                           int length_steps, int width_steps) {
-  Require<OptionError>(length > 0 && length_steps > 0 && width_steps > 0,
-                       "plate: length and steps must be positive");
+TriangleMesh MakeSlabMesh(const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                          double length,
+                          const std::function<double(double)>& half_width,
+                          const std::function<double(double)>& centre,
+                          double thickness, int length_steps, int width_steps) {
+  Require<OptionError>(
+      length > 0 && thickness > 0 && length_steps > 0 && width_steps > 0,
+      "slab: length, thickness and steps must be positive");
+  const Eigen::Vector3d w = u.cross(v).normalized();
+  const int row = width_steps + 1;
+  const int layer = (length_steps + 1) * row;
   TriangleMesh mesh;
-  for (int i = 0; i <= length_steps; ++i) {
-    const double s = static_cast<double>(i) / length_steps;
-    for (int j = 0; j <= width_steps; ++j) {
-      const double t = -1.0 + 2.0 * j / width_steps;
-      mesh.vertices.push_back(
-          (origin + s * length * u + (centre(s) + t * half_width(s)) * v)
-              .cast<float>());
+  // Top layer (+w) then bottom layer (-w), row-major in (s, t).
+  for (const double side : {0.5, -0.5}) {
+    for (int i = 0; i <= length_steps; ++i) {
+      const double s = static_cast<double>(i) / length_steps;
+      Require<OptionError>(half_width(s) > 0,
+                           "slab: half width must stay positive");
+      for (int j = 0; j <= width_steps; ++j) {
+        const double t = -1.0 + 2.0 * j / width_steps;
+        mesh.vertices.push_back((origin + s * length * u +
+                                 (centre(s) + t * half_width(s)) * v +
+                                 side * thickness * w)
+                                    .cast<float>());
+      }
     }
   }
-  const int row = width_steps + 1;
   for (int i = 0; i < length_steps; ++i) {
     for (int j = 0; j < width_steps; ++j) {
       const int a = i * row + j;
+      // (s, t) runs counter-clockwise seen from +w: top faces face +w.
       AddFace(&mesh, a, a + row, a + row + 1);
       AddFace(&mesh, a, a + row + 1, a + 1);
+      AddFace(&mesh, layer + a, layer + a + row + 1, layer + a + row);
+      AddFace(&mesh, layer + a, layer + a + 1, layer + a + row + 1);
     }
+  }
+  // The rim, counter-clockwise seen from +w: t = -1 edge, s = 1 edge,
+  // t = 1 edge back, s = 0 edge back.
+  std::vector<int> rim;
+  for (int i = 0; i < length_steps; ++i) rim.push_back(i * row);
+  for (int j = 0; j < width_steps; ++j) rim.push_back(length_steps * row + j);
+  for (int i = length_steps; i > 0; --i) rim.push_back(i * row + width_steps);
+  for (int j = width_steps; j > 0; --j) rim.push_back(j);
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const int p = rim[k], q = rim[(k + 1) % rim.size()];
+    // Edge direction x w points outward for a counter-clockwise rim.
+    AddFace(&mesh, p, layer + p, layer + q);
+    AddFace(&mesh, p, layer + q, q);
   }
   ComputeVertexNormals(&mesh);
   return mesh;

@@ -36,16 +36,18 @@ TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& points,
                           const std::vector<double>& radii,
                           double tolerance_mm);
 
-// A flat sheet (zero thickness, one layer of triangles) spanned by the unit
-// vectors `u` (length direction) and `v` (width direction) from `origin`:
-// points origin + s*length*u + (centre(s) + t*half_width(s))*v for s in
-// [0, 1], t in [-1, 1]. Used for the wings.
-TriangleMesh MakePlateMesh(const Eigen::Vector3d& origin,
-                           const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                           double length,
-                           const std::function<double(double)>& half_width,
-                           const std::function<double(double)>& centre,
-                           int length_steps, int width_steps);
+// A thin closed slab of thickness `thickness` centred on the sheet spanned
+// by the unit vectors `u` (length direction) and `v` (width direction) from
+// `origin`: mid-surface points origin + s*length*u + (centre(s) +
+// t*half_width(s))*v for s in [0, 1], t in [-1, 1], offset by
+// +-thickness/2 along u x v, and joined by a side wall around the rim.
+// Outward oriented; half_width must stay positive. Used for the wings.
+TriangleMesh MakeSlabMesh(const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                          double length,
+                          const std::function<double(double)>& half_width,
+                          const std::function<double(double)>& centre,
+                          double thickness, int length_steps, int width_steps);
 
 // Area-weighted vertex normals from the faces.
 void ComputeVertexNormals(TriangleMesh* mesh);

@@ -150,7 +150,8 @@ void AddWings(const SpecimenOptions& o, const Ellipsoid& thorax, Rng* rng,
     };
     SpecimenPrimitive wing = MakePrimitive(
         std::string("wing_") + (side == 0 ? "l" : "r"), SpecimenPart::kWing,
-        MakePlateMesh(origin, u, v, length, hw, centre, 64, 12),
+        MakeSlabMesh(origin, u, v, length, hw, centre, o.wing_thickness_mm, 64,
+                     12),
         {0.86f, 0.86f, 0.80f}, rng, o.seed + 211 * (side + 1));
     wing.streak_axis = u.cast<float>();
     wing.wing_origin = origin.cast<float>();
@@ -184,6 +185,10 @@ bool SpecimenOptions::Check(std::string* error) const {
                               antenna_tip_radius_mm, ") <= base (",
                               antenna_base_radius_mm, ") <= body length / 20 (",
                               max_radius, ")"));
+  }
+  if (!(wing_thickness_mm >= 0.001 && wing_thickness_mm <= 0.5)) {
+    return Fail(error, StrCat("specimen.wing_thickness_mm = ",
+                              wing_thickness_mm, ": must lie in [0.001, 0.5]"));
   }
   if (!(wing_opacity >= 0 && wing_opacity <= 1 && vein_opacity >= 0 &&
         vein_opacity <= 1)) {

@@ -37,6 +37,9 @@ struct SpecimenOptions {
   // Opacity of the wing membrane and of its veins (0 clear, 1 opaque).
   double wing_opacity = 0.3;
   double vein_opacity = 0.9;
+  // Thickness of the wing membrane: each wing is a closed slab, so that
+  // the true surface is watertight and has a volume.
+  double wing_thickness_mm = 0.02;
   // Texture richness of body, legs and antennae.
   TextureStrength texture = TextureStrength::kNormal;
   // Adds specular (Blinn-Phong) highlights to body, legs and antennae.

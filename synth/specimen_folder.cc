@@ -16,6 +16,7 @@
 #include "core/rig_config_io.h"
 #include "synth/render_contact_sheet.h"
 #include "synth/scene_noise.h"
+#include "synth/specimen_measures.h"
 #include "synth/truth_io.h"
 
 namespace fs = std::filesystem;
@@ -62,9 +63,19 @@ std::string SliceName(const RigView& view, int slice) {
   return view.name + buffer;
 }
 
+// Depth of each slice's focal plane seen from the camera at slice 0.
+nlohmann::json FocalPlaneDepths(const FocusSweep& sweep) {
+  nlohmann::json depths = nlohmann::json::array();
+  for (int s = 0; s < sweep.slices; ++s) {
+    depths.push_back(sweep.PlaneDepthAtSliceZero(s));
+  }
+  return depths;
+}
+
 nlohmann::json SettingsJson(const SynthOptions& o, const RigConfig& truth,
                             const Specimen& specimen,
-                            const DefocusOptions& defocus) {
+                            const DefocusOptions& defocus,
+                            const FocusSweep& sweep, double depth_of_field_mm) {
   const SpecimenOptions& s = specimen.options;
   return {
       {"seed", o.seed},
@@ -78,6 +89,12 @@ nlohmann::json SettingsJson(const SynthOptions& o, const RigConfig& truth,
       {"focus_distance_mm", defocus.focus_distance_mm},
       {"f_number", defocus.f_number},
       {"lens_focal_length_mm", defocus.lens_focal_length_mm},
+      {"focus_sweep",
+       {{"near_depth_mm", sweep.near_depth_mm},
+        {"far_depth_mm", sweep.far_depth_mm},
+        {"worst_defocus_mm", sweep.WorstDefocusMm()},
+        {"depth_of_field_1px_mm", depth_of_field_mm},
+        {"focal_plane_depth_at_slice0_mm", FocalPlaneDepths(sweep)}}},
       {"specimen",
        {{"body_length_mm", s.body_length_mm},
         {"texture", s.texture == TextureStrength::kWeak ? "weak" : "normal"},
@@ -114,15 +131,18 @@ std::string SynthSummary::Report() const {
   where += slices > 1 ? "raw/ (focus slices), " : "images/, ";
   if (with_masks) where += "masks/, ";
   where +=
-      "truth/ (poses.json, rig_true.yaml, mesh.ply, synth.json, depth/, "
+      "truth/ (poses.json, rig_true.yaml, mesh.ply, measures.json, "
+      "synth.json, depth/, "
       "masks/, labels/, images/)";
   if (contact_sheet) where += ", report/ (contact_sheet.png, focus_stack.png)";
   std::string focus;
   if (slices > 1) {
-    char buffer[96];
+    char buffer[192];
     std::snprintf(buffer, sizeof(buffer),
-                  " (rail step %.3f mm, focal plane %.2f mm from the camera)",
-                  rail_step_mm, focus_distance_mm);
+                  " (rail step %.3f mm, focal plane %.2f mm from the camera,"
+                  " worst defocus %.2f mm, 1 px depth of field %.2f mm)",
+                  rail_step_mm, focus_distance_mm, worst_defocus_mm,
+                  depth_of_field_mm);
     focus = buffer;
   }
   char text[1024];
@@ -153,20 +173,30 @@ SynthSummary WriteSyntheticSpecimen(const SynthOptions& options,
   summary.with_masks = options.with_masks;
   summary.contact_sheet = options.contact_sheet;
 
-  const RigConfig nominal = MakeSynthRig(options.rig);
-  const RigConfig truth =
+  RigConfig nominal = MakeSynthRig(options.rig);
+  RigConfig truth =
       PerturbRig(nominal, options.perturb, HashU32(options.seed, 0x7a1u),
                  options.perturbation);
+  SpecimenOptions specimen_options = options.specimen;
+  specimen_options.seed = options.seed;
+  const Specimen specimen = MakeSpecimen(specimen_options);
+  const TriangleMesh mesh = specimen.Mesh();
+  // The sweep is planned on the true rig: the lab focuses on what it sees.
+  const FocusSweep sweep =
+      PlanFocusSweep(RigModel(truth), mesh.vertices, options.rig.slices,
+                     options.rig.rail_step_mm);
+  nominal.acquisition.focus_slices = sweep.slices;
+  truth.acquisition.focus_slices = sweep.slices;
+  for (const RigConfig* r : {&nominal, &truth}) {
+    if (!r->Check(&error)) throw OptionError("synth: focus sweep: " + error);
+  }
   const RigModel rig(truth);
   const Camera camera = rig.MakeCamera();
   const int slices = truth.acquisition.focus_slices;
   const int reference = truth.acquisition.reference_slice;
-  SpecimenOptions specimen_options = options.specimen;
-  specimen_options.seed = options.seed;
-  const Specimen specimen = MakeSpecimen(specimen_options);
   const SpecimenRenderer renderer(specimen, options.render);
   DefocusOptions defocus = options.defocus;
-  defocus.focus_distance_mm = SynthFocusDistance(truth);
+  defocus.focus_distance_mm = sweep.focus_distance_mm;
   summary.scene_seconds = SecondsSince(start);
   summary.views = static_cast<int>(rig.views().size());
   summary.slices = slices;
@@ -177,17 +207,24 @@ SynthSummary WriteSyntheticSpecimen(const SynthOptions& options,
       truth.geometry.distance_mm / camera.MeanFocalLength();
   summary.focus_distance_mm = defocus.focus_distance_mm;
   summary.rail_step_mm = truth.geometry.rail_step_mm;
+  summary.worst_defocus_mm = sweep.WorstDefocusMm();
+  summary.depth_of_field_mm =
+      DepthOfFieldMm(camera.MeanFocalLength(), defocus, 1.0);
 
   Clock::time_point t = Clock::now();
   SaveRigConfig(nominal, folder / "rig.yaml");
   SaveRigConfig(truth, folder / "truth" / "rig_true.yaml");
-  WritePlyMesh(folder / "truth" / "mesh.ply", specimen.Mesh());
+  WritePlyMesh(folder / "truth" / "mesh.ply", mesh);
+  WriteSpecimenMeasuresJson(folder / "truth" / "measures.json",
+                            MeasureSpecimen(specimen));
   WritePosesJson(folder / "truth" / "poses.json",
                  rig.MakeReconstruction(reference, ".png"));
-  WriteFileAtomically(
-      folder / "truth" / "synth.json",
-      SettingsJson(options, truth, specimen, defocus).dump(1) + "\n");
-  summary.files_written += 5;
+  WriteFileAtomically(folder / "truth" / "synth.json",
+                      SettingsJson(options, truth, specimen, defocus, sweep,
+                                   summary.depth_of_field_mm)
+                              .dump(1) +
+                          "\n");
+  summary.files_written += 6;
   summary.write_seconds += SecondsSince(t);
 
   SensorOptions noise_free = options.sensor;
@@ -211,10 +248,12 @@ SynthSummary WriteSyntheticSpecimen(const SynthOptions& options,
   Progress progress("render views", summary.views);
   for (const RigView& view : rig.views()) {
     RenderedView reference_view;
+    // The lamp is mounted on the rig, not on the rail.
+    const Rigid3 lamp_mount = rig.CamFromWorld(view, reference);
     for (int s = 0; s < slices; ++s) {
       t = Clock::now();
       RenderedView rendered =
-          renderer.Render(camera, rig.CamFromWorld(view, s));
+          renderer.Render(camera, rig.CamFromWorld(view, s), &lamp_mount);
       summary.render_seconds += SecondsSince(t);
       summary.rays += rendered.rays;
       const uint32_t noise_seed = HashU32(options.seed, view.index, s, 0xca3u);
@@ -227,9 +266,10 @@ SynthSummary WriteSyntheticSpecimen(const SynthOptions& options,
       } else {
         t = Clock::now();
         const Eigen::Vector3f& bg = options.render.background;
-        const cv::Mat blurred = ApplyDefocus(rendered.color, rendered.depth,
-                                             camera.MeanFocalLength(), defocus,
-                                             cv::Vec3f(bg.x(), bg.y(), bg.z()));
+        const cv::Mat blurred =
+            ApplyDefocus(rendered.color, rendered.DepthOfCoveredPixels(),
+                         camera.MeanFocalLength(), defocus,
+                         cv::Vec3f(bg.x(), bg.y(), bg.z()));
         summary.defocus_seconds += SecondsSince(t);
         t = Clock::now();
         const cv::Mat image = FinishImage(blurred, options.sensor, noise_seed);
@@ -282,8 +322,12 @@ SynthSummary WriteSyntheticSpecimen(const SynthOptions& options,
                                              shot++ * kShotCadenceSeconds))}});
     }
   }
-  const nlohmann::json acquisition = {{"synthetic", true},
-                                      {"records", records}};
+  const nlohmann::json acquisition = {
+      {"synthetic", true},
+      {"rail_step_mm", truth.geometry.rail_step_mm},
+      {"focus_distance_mm", defocus.focus_distance_mm},
+      {"reference_slice", reference},
+      {"records", records}};
   WriteFileAtomically(folder / "acquisition.json", acquisition.dump(1) + "\n");
   ++summary.files_written;
   if (options.contact_sheet) {

@@ -2,13 +2,16 @@
 // specimen folder (../shared/DESIGN.md) with its ground truth:
 //   rig.yaml               the nominal rig (the analytic priors)
 //   acquisition.json       one record per slice (view, tilt, pan, slice,
-//                          file, time)
+//                          rail_mm, file, time), the rail step and the
+//                          focus distance
 //   raw/NAME_sKK.png       focus slices (slices > 1), or
 //   images/NAME.png        the images themselves (slices = 1)
 //   masks/NAME.png         true masks, only with with_masks
 //   truth/poses.json       true camera and cam_from_world (reference slice)
 //   truth/rig_true.yaml    the true (perturbed) rig
-//   truth/mesh.ply         the exact surface, mm, face property label
+//   truth/mesh.ply         the exact surface, mm, face property label;
+//                          every part a closed surface (wings: thin slabs)
+//   truth/measures.json    its area and volume, per part and in all
 //   truth/depth/NAME.pfm   depth along the optical axis, mm, 0 background
 //   truth/masks/NAME.png   255 specimen (wings included), 0 background
 //   truth/labels/NAME.png  SpecimenPart per pixel
@@ -22,6 +25,7 @@
 #include <filesystem>
 #include <string>
 
+#include "synth/focus_sweep.h"
 #include "synth/render_defocus.h"
 #include "synth/render_sensor.h"
 #include "synth/render_view.h"
@@ -43,7 +47,8 @@ struct SynthOptions {
   SpecimenOptions specimen;
   RenderOptions render;
   // Lens aperture and focal length for the slices' defocus; the focus
-  // distance is set from the rig (SynthFocusDistance).
+  // distance is set by the focus sweep (PlanFocusSweep: slices and rail step
+  // from `rig`).
   DefocusOptions defocus;
   SensorOptions sensor;
   // Also copy the true masks into masks/ (to test later steps alone).
@@ -68,6 +73,10 @@ struct SynthSummary {
   double ground_pixel_mm = 0;    // at the rotation centre
   double focus_distance_mm = 0;  // camera to focal plane (slices > 1)
   double rail_step_mm = 0;
+  // Largest distance of a specimen point to its nearest focal plane.
+  double worst_defocus_mm = 0;
+  // Depth range around the focal plane blurred by at most 1 pixel.
+  double depth_of_field_mm = 0;
   double scene_seconds = 0;    // specimen and BVHs
   double render_seconds = 0;   // ray casting, all views and slices
   double defocus_seconds = 0;  // thin-lens blur of the slices

@@ -37,8 +37,9 @@ TEST(SpecimenFolderTest, WritesTheCompleteLayout) {
   const SynthSummary summary = WriteSyntheticSpecimen(options, dir);
   EXPECT_EQ(summary.views, 3);
   EXPECT_EQ(summary.slices, 3);
-  // 5 + 3 views x (3 slices + 4 truth maps + 1 mask) + acquisition + sheets.
-  EXPECT_EQ(summary.files_written, 5u + 3 * 8 + 1 + 2);
+  // 6 + 3 views x (3 slices + 4 truth maps + 1 mask) + acquisition + sheets.
+  EXPECT_EQ(summary.files_written, 6u + 3 * 8 + 1 + 2);
+  EXPECT_DOUBLE_EQ(summary.rail_step_mm, 1.0);
   EXPECT_NE(summary.Report().find("3 views at 160x120"), std::string::npos);
 
   const RigConfig nominal = LoadRigConfig(dir / "rig.yaml");
@@ -99,6 +100,24 @@ TEST(SpecimenFolderTest, WritesTheCompleteLayout) {
   EXPECT_EQ(records[0].at("slice"), 0);
   EXPECT_EQ(records[3].at("slice"), 1);  // every view, then the next slice
   EXPECT_EQ(records[1].at("view"), "t0_p01");
+  // Rail positions: one rail step per slice, the focus from the sweep.
+  EXPECT_DOUBLE_EQ(records[3].at("rail_mm").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(records[6].at("rail_mm").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(acquisition.at("rail_step_mm").get<double>(), 1.0);
+  EXPECT_NEAR(acquisition.at("focus_distance_mm").get<double>(),
+              summary.focus_distance_mm, 1e-9);
+  const auto settings =
+      nlohmann::json::parse(ReadFileToString(dir / "truth" / "synth.json"));
+  EXPECT_EQ(
+      settings.at("focus_sweep").at("focal_plane_depth_at_slice0_mm").size(),
+      3u);
+  // The true surface is closed, with its area and volume beside it.
+  const auto measures =
+      nlohmann::json::parse(ReadFileToString(dir / "truth" / "measures.json"));
+  EXPECT_TRUE(measures.at("total").at("watertight").get<bool>());
+  EXPECT_GT(measures.at("total").at("volume_mm3").get<double>(), 10.0);
+  EXPECT_GT(measures.at("parts").at("wings").at("volume_mm3").get<double>(),
+            0.0);
   // No temporary files left behind.
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos);

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/test_meshes.h"
 #include "synth/mesh_distance.h"
-#include "synth/metrics_test_util.h"
 
 namespace ento3d {
 namespace {

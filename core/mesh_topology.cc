@@ -1,10 +1,12 @@
-#include "mesh/mesh_topology.h"
+#include "core/mesh_topology.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -51,7 +53,29 @@ std::string MeshTopology::Report() const {
                 degenerate_faces, " degenerate faces");
 }
 
-MeshTopology AnalyzeTopology(const TriangleMesh& mesh) {
+TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh) {
+  TriangleMesh welded = mesh;
+  std::map<std::tuple<float, float, float>, int> first;
+  std::vector<int> id(mesh.vertices.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3f& p = mesh.vertices[v];
+    id[v] =
+        first.emplace(std::make_tuple(p.x(), p.y(), p.z()), static_cast<int>(v))
+            .first->second;
+  }
+  for (Eigen::Vector3i& f : welded.faces) {
+    for (int k = 0; k < 3; ++k) f[k] = id[f[k]];
+  }
+  RemoveUnusedVertices(&welded);
+  return welded;
+}
+
+MeshTopology AnalyzeTopology(const TriangleMesh& input,
+                             bool weld_identical_vertices) {
+  Require(input.IsConsistent(), "mesh topology: a face index is out of range");
+  TriangleMesh welded;
+  if (weld_identical_vertices) welded = WeldIdenticalVertices(input);
+  const TriangleMesh& mesh = weld_identical_vertices ? welded : input;
   MeshTopology t;
   t.vertices = mesh.vertices.size();
   t.faces = mesh.faces.size();

@@ -34,7 +34,14 @@ struct MeshTopology {
   std::string Report() const;
 };
 
-MeshTopology AnalyzeTopology(const TriangleMesh& mesh);
+// With `weld_identical_vertices`, vertices at exactly the same position are
+// merged first (for meshes written as triangle soups, e.g. STL).
+MeshTopology AnalyzeTopology(const TriangleMesh& mesh,
+                             bool weld_identical_vertices = false);
+
+// A copy in which vertices at exactly the same position are one vertex (the
+// first one's attributes kept) and unused vertices are dropped.
+TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh);
 
 // Signed volume by the divergence theorem (positive for outward faces).
 // Meaningful only for a watertight mesh.
