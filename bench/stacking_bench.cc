@@ -6,9 +6,9 @@
 // the peak memory of one view in flight, and the masks' IoU and thin-part
 // recall against the true masks and labels.
 //
-//   stacking_bench [--folder DIR] [--render DIR] [--views 1x3] [--width 960]
-//                  [--height 640] [--slices 11] [--sweep MM] [--runs 3]
-//                  [--no-enfuse]
+//   stacking_bench [--folder DIR] [--render DIR] [--views 1x3] [--width 640]
+//                  [--height 480] [--slices 0] [--step MM] [--runs 3]
+//                  [--align rail|rail-ecc|ecc] [--no-enfuse]
 //                  [--no-speed] [--speed-only]
 //   stacking_bench --stack-only SLICE_DIR  (internal: one view, for RSS)
 #include <sys/resource.h>
@@ -30,6 +30,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "stacking/specimen_mask.h"
+#include "stacking/stack_folder.h"
 #include "stacking/stack_view.h"
 #include "stacking/synthetic_stack.h"
 #include "synth/image_metrics.h"
@@ -55,9 +56,12 @@ double Median(std::vector<double> v) {
 struct Args {
   std::string folder, render;
   std::string views = "1x3";
-  int width = 960, height = 640, slices = 11, runs = 3;
-  double sweep_mm = 0;  // 0: synth's default focus sweep
+  int width = 640, height = 480, slices = 0, runs = 3;  // synth defaults
+  double step_mm = 0;  // rail step; 0: synth's default (1 mm)
   bool enfuse = true, speed = true, quality = true;
+  // Alignment: "rail" (the rail geometry of acquisition.json / rig.yaml),
+  // "rail-ecc" (refined by chained ECC) or "ecc" (ECC from identity).
+  std::string align = "rail";
   std::string stack_only;
 };
 
@@ -81,11 +85,16 @@ Args ParseArgs(int argc, char** argv) {
       a.height = std::stoi(next());
     else if (k == "--slices")
       a.slices = std::stoi(next());
-    else if (k == "--sweep")
-      a.sweep_mm = std::stod(next());
+    else if (k == "--step")
+      a.step_mm = std::stod(next());
     else if (k == "--runs")
       a.runs = std::stoi(next());
-    else if (k == "--no-enfuse")
+    else if (k == "--align") {
+      a.align = next();
+      Require<OptionError>(
+          a.align == "rail" || a.align == "rail-ecc" || a.align == "ecc",
+          "--align ", a.align, ": use rail, rail-ecc or ecc");
+    } else if (k == "--no-enfuse")
       a.enfuse = false;
     else if (k == "--no-speed")
       a.speed = false;
@@ -193,6 +202,11 @@ void QualityTable(const fs::path& folder, const Args& args) {
                   ImageReadMode::kUnchanged);
     const double mp = files.size() * truth.total() / 1e6;
     StackViewOptions options;
+    if (args.align != "ecc") {
+      options.align.rail =
+          ReadRailGeometry(folder, name, static_cast<int>(files.size()));
+    }
+    options.align.refine_rail = args.align == "rail-ecc";
     std::vector<double> times;
     StackViewResult result;
     for (int r = 0; r < args.runs; ++r) {
@@ -358,7 +372,7 @@ int main(int argc, char** argv) {
         o.rig.height = args.height;
         o.rig.slices = args.slices;
         o.force = true;
-        if (args.sweep_mm > 0) o.rig.sweep_depth_mm = args.sweep_mm;
+        if (args.step_mm > 0) o.rig.rail_step_mm = args.step_mm;
         std::printf("rendering %s (%s views, %dx%d, %d slices)\n",
                     folder.c_str(), args.views.c_str(), args.width, args.height,
                     args.slices);

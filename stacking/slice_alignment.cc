@@ -62,7 +62,49 @@ std::vector<cv::Mat> SharpMasks(const std::vector<cv::Mat>& grays,
   return masks;
 }
 
+// How far a refined transform strays from the rail's: relative scale and
+// the shift of the image centre (pixels of that level).
+bool NearRail(const cv::Matx23d& refined, const cv::Matx23d& rail,
+              cv::Size size, double max_deviation) {
+  const double ds =
+      std::abs(TransformScale(refined) / TransformScale(rail) - 1);
+  const cv::Point2d c(0.5 * size.width, 0.5 * size.height);
+  const cv::Point2d a(
+      refined(0, 0) * c.x + refined(0, 1) * c.y + refined(0, 2),
+      refined(1, 0) * c.x + refined(1, 1) * c.y + refined(1, 2));
+  const cv::Point2d b(rail(0, 0) * c.x + rail(0, 1) * c.y + rail(0, 2),
+                      rail(1, 0) * c.x + rail(1, 1) * c.y + rail(1, 2));
+  return ds <= max_deviation &&
+         cv::norm(a - b) <= max_deviation * 0.5 * (size.width + size.height);
+}
+
 }  // namespace
+
+bool RailGeometry::Valid(int slices) const {
+  return focus_distance_mm > 0 && static_cast<int>(rail_mm.size()) == slices;
+}
+
+std::vector<SliceFromRef> RailTransforms(const RailGeometry& rail,
+                                         int reference, cv::Size size) {
+  const int n = static_cast<int>(rail.rail_mm.size());
+  Require<OptionError>(
+      rail.focus_distance_mm > 0 && reference >= 0 && reference < n,
+      "rail geometry: focus distance ", rail.focus_distance_mm,
+      " mm, reference slice ", reference, " of ", n, " rail positions");
+  const cv::Point2d c =
+      rail.principal_point_offset_px +
+      cv::Point2d(0.5 * (size.width - 1), 0.5 * (size.height - 1));
+  std::vector<SliceFromRef> transforms(n);
+  for (int k = 0; k < n; ++k) {
+    const double depth =
+        rail.focus_distance_mm + rail.rail_mm[k] - rail.rail_mm[reference];
+    // Moving backwards past the reference can put the depth behind the
+    // reference camera: no usable prediction.
+    const double s = depth > 0 ? depth / rail.focus_distance_mm : 1.0;
+    transforms[k] = cv::Matx23d(s, 0, c.x * (1 - s), 0, s, c.y * (1 - s));
+  }
+  return transforms;
+}
 
 bool AlignOptions::Check(std::string* error) const {
   if (!(finest_scale > 0.05 && finest_scale <= 1)) {
@@ -83,6 +125,11 @@ bool AlignOptions::Check(std::string* error) const {
   if (coarsest_size < 16) {
     *error = StrCat("align.coarsest_size = ", coarsest_size,
                     ": use at least 16 pixels");
+    return false;
+  }
+  if (!(max_rail_deviation > 0)) {
+    *error = StrCat("align.max_rail_deviation = ", max_rail_deviation,
+                    ": must be positive");
     return false;
   }
   if (max_iterations < 1 || !(epsilon > 0)) {
@@ -214,6 +261,39 @@ std::vector<SliceFromRef> AlignStackSlices(
       for (int k = 0; k < n; ++k) small[k] = identity + (k - reference) * delta;
     }
     if (correlations) (*correlations)[reference] = 1.0;
+  } else if (options.rail.Valid(n)) {
+    // Each pair starts from the rail's increment; a refinement that strays
+    // from the rail's prediction is not trusted.
+    const cv::Size small_size = gray_slices[reference].size();
+    const cv::Size full_size(
+        static_cast<int>(std::lround(small_size.width / scale)),
+        static_cast<int>(std::lround(small_size.height / scale)));
+    const cv::Matx23d to_small = ScaleMap(scale);
+    const cv::Matx23d to_full = InvertAffine(to_small);
+    std::vector<cv::Matx23d> rail =
+        RailTransforms(options.rail, reference, full_size);
+    for (cv::Matx23d& m : rail) {
+      m = ComposeAffine(to_small, ComposeAffine(m, to_full));
+    }
+    for (int k = 0; k < n; ++k) small[k] = rail[k];
+    if (options.refine_rail) {
+      for (int direction : {+1, -1}) {
+        for (int k = reference + direction; k >= 0 && k < n; k += direction) {
+          const int prev = k - direction;
+          const cv::Matx23d init =
+              ComposeAffine(rail[k], InvertAffine(rail[prev]));
+          const PairAlignment pair = AlignPair(
+              gray_slices[prev], gray_slices[k], init, options, mask(prev, k));
+          const cv::Matx23d refined =
+              ComposeAffine(pair.input_from_template, small[prev]);
+          if (pair.converged && NearRail(refined, rail[k], small_size,
+                                         options.max_rail_deviation)) {
+            small[k] = refined;
+          }
+          if (correlations) (*correlations)[k] = pair.correlation;
+        }
+      }
+    }
   } else {
     for (int direction : {+1, -1}) {
       cv::Matx23d step = identity;

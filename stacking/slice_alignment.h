@@ -33,7 +33,38 @@ enum class AlignChain {
   kChained,
 };
 
+// What the rig says about one view's slices (acquisition.json, rig.yaml):
+// the camera travels along its axis by rail_mm[k] and always focuses
+// focus_distance_mm in front of itself, so the content sharp in slice k lies
+// at depth focus + rail[k] - rail[ref] from the reference camera and is
+// magnified by (focus + rail[k] - rail[ref]) / focus about the principal
+// point. That is the starting point ECC needs: at 1 mm steps over 25 slices
+// the magnification changes by ~27 %, far beyond ECC's capture range.
+struct RailGeometry {
+  // Camera travel per slice in mm (empty: unknown, start from identity).
+  std::vector<double> rail_mm;
+  // Camera centre to the plane in focus, mm (0: unknown).
+  double focus_distance_mm = 0;
+  // Principal point's offset from the image centre, full-resolution pixels
+  // (rig.yaml's camera.principal_point_offset_px).
+  cv::Point2d principal_point_offset_px{0, 0};
+
+  // Usable for a view of `slices` slices.
+  bool Valid(int slices) const;
+};
+
 struct AlignOptions {
+  // Per view: the rail positions (see RailGeometry); unknown by default.
+  RailGeometry rail;
+  // With a valid rail: refine its transforms by chained ECC between
+  // neighbouring slices (a refined slice further than max_rail_deviation
+  // from the prediction keeps it). Off by default: on synth stacks (640x480,
+  // 25 slices of 1 mm) the rail alone gives 25.2 dB inside the mask, refined
+  // 21.0 dB (the chain drifts); for a lens that breathes, try it.
+  bool refine_rail = false;
+  // Largest accepted refinement: relative scale change, and shift in pixels
+  // at the finest ECC level.
+  double max_rail_deviation = 0.02;
   AlignModel model = AlignModel::kSimilarity;
   AlignChain chain = AlignChain::kChained;
   // Pair alignment weighs only pixels that are sharp in either slice (focus
@@ -81,6 +112,11 @@ PairAlignment AlignPair(const cv::Mat& template_image, const cv::Mat& input,
 std::vector<SliceFromRef> AlignStackSlices(
     const std::vector<cv::Mat>& gray_slices, int reference, double scale,
     const AlignOptions& options, std::vector<double>* correlations = nullptr);
+
+// The similarities `rail` implies for the content in focus in each slice
+// (full-resolution pixels of images of `size`; identity at `reference`).
+std::vector<SliceFromRef> RailTransforms(const RailGeometry& rail,
+                                         int reference, cv::Size size);
 
 // Element-wise median of the transforms of several views (one vector per
 // view, same slice count): the per-slice-index transforms reused for every

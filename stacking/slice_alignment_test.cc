@@ -100,5 +100,28 @@ TEST(SliceAlignment, ValidRegionOfAMagnifiedSliceIsTheWholeFrame) {
   EXPECT_EQ(cv::countNonZero(ValidRegion(shrunk, size, 0.0)), size.area());
 }
 
+TEST(SliceAlignment, RailGeometryMagnifiesAboutThePrincipalPoint) {
+  RailGeometry rail;
+  rail.rail_mm = {0, 1, 2};
+  rail.focus_distance_mm = 80;
+  rail.principal_point_offset_px = {4, -2};
+  ASSERT_TRUE(rail.Valid(3));
+  EXPECT_FALSE(rail.Valid(4));
+  const cv::Size size(101, 81);
+  const std::vector<SliceFromRef> t = RailTransforms(rail, 1, size);
+  ASSERT_EQ(t.size(), 3u);
+  // Slice 2's sharp content is 81 mm from the reference camera, slice 0's
+  // 79 mm: magnified by 81/80 and 79/80 relative to the reference.
+  EXPECT_NEAR(TransformScale(t[2]), 81.0 / 80, 1e-12);
+  EXPECT_NEAR(TransformScale(t[0]), 79.0 / 80, 1e-12);
+  EXPECT_NEAR(TransformScale(t[1]), 1.0, 1e-12);
+  // The principal point stays put.
+  const cv::Point2d c(50 + 4, 40 - 2);
+  for (const SliceFromRef& m : t) {
+    EXPECT_NEAR(m(0, 0) * c.x + m(0, 1) * c.y + m(0, 2), c.x, 1e-9);
+    EXPECT_NEAR(m(1, 0) * c.x + m(1, 1) * c.y + m(1, 2), c.y, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace ento3d

@@ -44,20 +44,28 @@ cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
 }
 
 // Fills background components that do not touch the frame's border and
-// are small or tinted. Returns how many were filled.
+// are small or tinted. The tint is measured away from the hole's outline:
+// next to a leg the background is darkened by the leg's own blur (lens,
+// sensor low-pass), which would make every narrow gap between two legs look
+// like a membrane. Returns how many were filled.
 int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
               cv::Mat* mask) {
-  cv::Mat labels, stats, centroids;
+  cv::Mat labels, stats, centroids, inset;
   const cv::Mat background = *mask == 0;
   const int n = cv::connectedComponentsWithStats(background, labels, stats,
                                                  centroids, 4, CV_32S);
-  std::vector<double> sum(n, 0.0);
+  cv::distanceTransform(background, inset, cv::DIST_L2, 3);
+  std::vector<double> sum(n, 0.0), count(n, 0.0);
   std::vector<uchar> touches(n, 0);
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     const float* e = evidence.ptr<float>(y);
+    const float* d = inset.ptr<float>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      sum[l[x]] += e[x];
+      if (d[x] > options.hole_inset_px) {
+        sum[l[x]] += e[x];
+        count[l[x]] += 1;
+      }
       if (x == 0 || y == 0 || x == labels.cols - 1 || y == labels.rows - 1) {
         touches[l[x]] = 1;
       }
@@ -68,7 +76,8 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
   for (int i = 1; i < n; ++i) {
     if (touches[i]) continue;
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    const bool tinted = sum[i] / area >= options.hole_fill_distance;
+    const bool tinted =
+        count[i] > 0 && sum[i] / count[i] >= options.hole_fill_distance;
     if (area <= options.max_hole_px || tinted) {
       fill[i] = 1;
       ++filled;
@@ -84,11 +93,49 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
   return filled;
 }
 
-// Outline pixels are mixed pixels (anti-aliasing, defocus): keep one only
-// when it is at least half as far from the background as the strongest
-// specimen pixel beside it, i.e. when the specimen covers most of it. One
-// pass, so a 1-2 pixel leg (whose pixels are each other's neighbours) stays.
-int TrimMixedOutline(const cv::Mat& evidence, cv::Mat* mask) {
+// Pixels in a valley of the evidence: on both sides along some direction
+// (within `radius`) there is specimen at least twice as far from the
+// background. The narrow background between two legs is darkened by both
+// legs' blur (lens, sensor low-pass) and would otherwise join them; a thin
+// leg itself is a ridge, never a valley. Small valleys inside the body's
+// texture come back as small holes.
+cv::Mat EvidenceValleys(const cv::Mat& evidence, int radius, double ratio) {
+  cv::Mat valley(evidence.size(), CV_8U, cv::Scalar(0));
+  if (radius <= 0) return valley;
+  const int directions[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  auto at = [&](int y, int x) {
+    y = std::clamp(y, 0, evidence.rows - 1);
+    x = std::clamp(x, 0, evidence.cols - 1);
+    return evidence.at<float>(y, x);
+  };
+  for (int y = 0; y < evidence.rows; ++y) {
+    const float* e = evidence.ptr<float>(y);
+    uchar* v = valley.ptr<uchar>(y);
+    for (int x = 0; x < evidence.cols; ++x) {
+      for (const auto& d : directions) {
+        float a = 0, b = 0;
+        for (int r = 1; r <= radius; ++r) {
+          a = std::max(a, at(y + r * d[1], x + r * d[0]));
+          b = std::max(b, at(y - r * d[1], x - r * d[0]));
+        }
+        if (e[x] < ratio * std::min(a, b)) {
+          v[x] = 255;
+          break;
+        }
+      }
+    }
+  }
+  return valley;
+}
+
+// Outline pixels are mixed pixels (anti-aliasing, defocus, the sensor's
+// low-pass): keep one only when it is at least half as far from the
+// background as `ratio` times the strongest specimen pixel within `radius` (the
+// pixel beside it is often mixed too), i.e. when the specimen covers most of
+// it. One pass, so a 1-2 pixel leg (whose pixels are each other's neighbours)
+// stays.
+int TrimMixedOutline(const cv::Mat& evidence, int radius, double ratio,
+                     cv::Mat* mask) {
   const cv::Mat in = mask->clone();
   int trimmed = 0;
   for (int y = 0; y < in.rows; ++y) {
@@ -96,18 +143,18 @@ int TrimMixedOutline(const cv::Mat& evidence, cv::Mat* mask) {
       if (!in.at<uchar>(y, x)) continue;
       bool outline = false;
       float strongest = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -radius; dy <= radius; ++dy) {
+        for (int dx = -radius; dx <= radius; ++dx) {
           const int yy = y + dy, xx = x + dx;
           if (yy < 0 || xx < 0 || yy >= in.rows || xx >= in.cols) continue;
           if (!in.at<uchar>(yy, xx)) {
-            outline |= dx == 0 || dy == 0;
+            outline |= std::abs(dx) + std::abs(dy) == 1;
           } else {
             strongest = std::max(strongest, evidence.at<float>(yy, xx));
           }
         }
       }
-      if (outline && evidence.at<float>(y, x) < 0.5f * strongest) {
+      if (outline && evidence.at<float>(y, x) < ratio * strongest) {
         mask->at<uchar>(y, x) = 0;
         ++trimmed;
       }
@@ -156,11 +203,24 @@ bool MaskOptions::Check(std::string* error) const {
     return false;
   }
   if (!(texture_focus_ratio > 1) || !(hole_fill_distance > 0) ||
-      max_hole_px < 0) {
+      max_hole_px < 0 || !(hole_inset_px >= 0)) {
     *error = StrCat("mask.texture_focus_ratio = ", texture_focus_ratio,
                     ", hole_fill_distance = ", hole_fill_distance,
                     ", max_hole_px = ", max_hole_px,
-                    ": need a ratio > 1, a distance > 0 and holes >= 0");
+                    ", hole_inset_px = ", hole_inset_px,
+                    ": need a ratio > 1, a distance > 0, holes >= 0 and an "
+                    "inset >= 0");
+    return false;
+  }
+  if (valley_radius < 0 || valley_radius > 10 ||
+      !(valley_ratio >= 0 && valley_ratio < 1) ||
+      !(outline_keep_ratio >= 0 && outline_keep_ratio < 1) ||
+      outline_trim_radius < 1 || outline_trim_radius > 10) {
+    *error = StrCat("mask.valley_radius = ", valley_radius,
+                    ", valley_ratio = ", valley_ratio,
+                    ", outline_trim_radius = ", outline_trim_radius,
+                    ", outline_keep_ratio = ", outline_keep_ratio,
+                    ": use radii 0..10 (trim 1..10) and a ratio in [0, 1)");
     return false;
   }
   if (guided_radius < 0 || guided_radius > 20 || !(guided_epsilon > 0)) {
@@ -238,12 +298,15 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   }
   result.shadow_pixels = shadows;
 
-  const cv::Mat seed = result.evidence >= options.seed_distance;
+  const cv::Mat valley = EvidenceValleys(result.evidence, options.valley_radius,
+                                         options.valley_ratio);
+  const cv::Mat seed = (result.evidence >= options.seed_distance) & ~valley;
   // Sharp texture lowers the bar to grow (the focus window is wider than a
   // leg, so texture alone would fatten thin parts).
   const cv::Mat grow =
-      (result.evidence >= options.grow_distance) |
-      (textured & (result.evidence >= 0.5 * options.grow_distance));
+      ((result.evidence >= options.grow_distance) |
+       (textured & (result.evidence >= 0.5 * options.grow_distance))) &
+      ~valley;
   cv::Mat mask = Hysteresis(seed, grow);
   result.holes_filled = FillHoles(result.evidence, options, &mask);
 
@@ -258,7 +321,8 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
     // edge, but never removes seeds nor adds pixels without evidence.
     mask = ((q > 0.5f) & grow) | seed | (mask & (q > 0.25f));
   }
-  TrimMixedOutline(result.evidence, &mask);
+  TrimMixedOutline(result.evidence, options.outline_trim_radius,
+                   options.outline_keep_ratio, &mask);
   result.mask = mask;
   result.specimen_fraction =
       static_cast<double>(cv::countNonZero(mask)) / mask.total();

@@ -35,10 +35,25 @@ struct MaskOptions {
   // Focus ratio (focus measure / noise floor) from which a pixel is sharp
   // texture: never a shadow, and grows the mask.
   double texture_focus_ratio = 8.0;
+  // Background between two nearby parts, darkened by their blur: a pixel
+  // with less than valley_ratio of the evidence found on both sides of it
+  // (within valley_radius pixels, along a row, column or diagonal) is not
+  // specimen. 0 radius: off.
+  int valley_radius = 2;
+  double valley_ratio = 0.5;
+  // An outline pixel stays when its evidence is at least outline_keep_ratio
+  // of the strongest within outline_trim_radius (pixels; 1: neighbours
+  // only): when the specimen covers most of it.
+  int outline_trim_radius = 1;
+  double outline_keep_ratio = 0.5;
   // Holes in the mask are filled when their mean evidence reaches this (a
   // tinted translucent membrane) or they are smaller than max_hole_px.
   double hole_fill_distance = 1.6;
   int max_hole_px = 16;
+  // The tint of a hole is its mean evidence over pixels further than this
+  // from the mask (the outline's blur darkens the rest); holes thinner than
+  // twice this fill only by size.
+  double hole_inset_px = 1.5;
   // Guided-filter refinement of the outline (radius in pixels, 0 off).
   int guided_radius = 2;
   double guided_epsilon = 0.01;

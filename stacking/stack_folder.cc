@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <map>
 #include <regex>
@@ -102,8 +103,61 @@ int ReferenceSlice(const fs::path& folder, int option) {
   return LoadRigConfig(rig).acquisition.reference_slice;
 }
 
+}  // namespace
+
+RailGeometry ReadRailGeometry(const fs::path& folder, const std::string& view,
+                              int slices) {
+  RailGeometry rail;
+  std::error_code ec;
+  RigConfig rig;
+  const bool have_rig = fs::exists(folder / "rig.yaml", ec);
+  if (have_rig) {
+    rig = LoadRigConfig(folder / "rig.yaml");
+    rail.principal_point_offset_px =
+        cv::Point2d(rig.camera.principal_point_offset_px.x(),
+                    rig.camera.principal_point_offset_px.y());
+  }
+  std::vector<double> rail_mm(slices, std::nan(""));
+  const fs::path acquisition = folder / "acquisition.json";
+  if (fs::exists(acquisition, ec)) {
+    try {
+      const json doc = json::parse(ReadFileToString(acquisition));
+      if (doc.contains("focus_distance_mm") &&
+          doc["focus_distance_mm"].is_number()) {
+        rail.focus_distance_mm = doc["focus_distance_mm"].get<double>();
+      }
+      for (const json& r : doc.value("records", json::array())) {
+        if (!r.is_object() || r.value("view", "") != view ||
+            !r.contains("rail_mm") || !r["rail_mm"].is_number()) {
+          continue;
+        }
+        const int k = r.value("slice", -1);
+        if (k >= 0 && k < slices) rail_mm[k] = r["rail_mm"].get<double>();
+      }
+    } catch (const json::exception&) {
+      // FindViewSlices reports a malformed file; no geometry from it.
+    }
+  }
+  for (int k = 0; k < slices; ++k) {
+    if (std::isnan(rail_mm[k])) {
+      if (!have_rig) return RailGeometry();
+      rail_mm[k] = k * rig.geometry.rail_step_mm;
+    }
+  }
+  if (rail.focus_distance_mm <= 0 && have_rig) {
+    rail.focus_distance_mm = rig.geometry.distance_mm -
+                             0.5 * (slices - 1) * rig.geometry.rail_step_mm;
+  }
+  if (rail.focus_distance_mm <= 0) return RailGeometry();
+  rail.rail_mm = std::move(rail_mm);
+  return rail;
+}
+
+namespace {
+
 // Transforms per slice index from a few views spread over the plan.
-std::vector<SliceFromRef> SharedTransforms(const std::vector<ViewSlices>& views,
+std::vector<SliceFromRef> SharedTransforms(const fs::path& folder,
+                                           const std::vector<ViewSlices>& views,
                                            int count, int reference,
                                            const StackFolderOptions& options,
                                            std::vector<std::string>* warnings) {
@@ -126,8 +180,11 @@ std::vector<SliceFromRef> SharedTransforms(const std::vector<ViewSlices>& views,
       const std::vector<cv::Mat> grays = LoadAlignmentSlices(
           count, [&](int k) { return k == 0 ? first : ReadImage(v.files[k]); },
           scale, &size);
-      estimates.push_back(
-          AlignStackSlices(grays, reference, scale, options.view.align));
+      AlignOptions align = options.view.align;
+      if (!align.rail.Valid(count)) {
+        align.rail = ReadRailGeometry(folder, v.name, count);
+      }
+      estimates.push_back(AlignStackSlices(grays, reference, scale, align));
     } catch (const Error& e) {
       warnings->push_back(StrCat(v.name,
                                  ": not used for the shared "
@@ -231,8 +288,8 @@ StackFolderSummary StackFolder(const fs::path& folder,
           return a.second < b.second;
         })->first);
     if (summary.reference_slice < count) {
-      shared = SharedTransforms(views, count, summary.reference_slice, options,
-                                &summary.warnings);
+      shared = SharedTransforms(folder, views, count, summary.reference_slice,
+                                options, &summary.warnings);
     }
     summary.reused_transforms = !shared.empty();
   }
@@ -280,6 +337,10 @@ StackFolderSummary StackFolder(const fs::path& folder,
       };
       StackViewOptions view_options = options.view;
       view_options.reference_slice = summary.reference_slice;
+      if (!view_options.align.rail.Valid(static_cast<int>(v.files.size()))) {
+        view_options.align.rail =
+            ReadRailGeometry(folder, v.name, static_cast<int>(v.files.size()));
+      }
       const bool reuse = shared.size() == v.files.size();
       const StackViewResult r =
           StackSlices(static_cast<int>(v.files.size()), loader, view_options,

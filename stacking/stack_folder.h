@@ -41,6 +41,14 @@ struct ViewSlices {
 // when neither exists, FormatError for a malformed acquisition.json.
 std::vector<ViewSlices> FindViewSlices(const std::filesystem::path& folder);
 
+// A view's rail positions (acquisition.json's rail_mm per record, else
+// slice x rig.yaml's rail_step_mm), the focus distance (acquisition.json's
+// focus_distance_mm, else rig.yaml's distance minus half the rail travel: the
+// sweep centred on the rotation centre) and the principal point offset. An
+// invalid (empty) geometry when the folder does not say.
+RailGeometry ReadRailGeometry(const std::filesystem::path& folder,
+                              const std::string& view, int slices);
+
 struct StackFolderSummary {
   int views_found = 0;
   int stacked = 0;
