@@ -18,8 +18,8 @@
 
 #include <omp.h>
 
+#include "core/mesh_topology.h"
 #include "mesh/mesh_pipeline.h"
-#include "mesh/mesh_topology.h"
 #include "mesh/test_shapes.h"
 
 namespace {
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   const double true_volume = 4.0 / 3.0 * M_PI * radii.prod();
 
   MeshPipelineOptions options;
+  options.surface.method = SurfaceMethod::kPoisson;
   options.cleanup.voxel_size_mm = voxel;
   options.cleanup.num_threads = threads;
   const std::filesystem::path out =

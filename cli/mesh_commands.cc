@@ -29,7 +29,7 @@ struct MeshArgs {
   std::string out;     // default: FOLDER/mesh or beside the cloud
   std::string model;   // COLMAP model folder for view colours
   std::string images;  // folder of the views
-  std::string method = "poisson";
+  std::string method = "advancing-front";
   int colour_views = 40;  // most views loaded for colour (evenly spaced)
   bool no_view_colours = false;
   double web_budget_mb = 10.0;
@@ -135,8 +135,9 @@ void AddMeshCommand(CLI::App& app) {
                   "Output folder (default FOLDER/mesh, or mesh/ beside the "
                   "cloud)");
   cmd->add_option("--method", args->method,
-                  "poisson (closed, trimmed far from the points) or "
-                  "advancing-front (interpolating; keeps thin legs thin)")
+                  "poisson (closed, trimmed far from the points), "
+                  "advancing-front (interpolating; keeps thin legs thin) or "
+                  "hybrid (Poisson body, advancing-front legs and antennae)")
       ->capture_default_str();
   cmd->add_option("--voxel", o.cleanup.voxel_size_mm,
                   "Voxel size in mm for down-sampling (0: none)")
@@ -168,6 +169,10 @@ void AddMeshCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--poisson-distance", o.surface.poisson_distance,
                   "Poisson: surface approximation error, in point spacings")
+      ->capture_default_str();
+  cmd->add_option("--af-max-edge", o.surface.af_max_edge_factor,
+                  "Advancing front: longest triangle edge, in point spacings "
+                  "(0: no limit; larger bridges gaps between legs)")
       ->capture_default_str();
   cmd->add_option("--hole-edges", o.repair.max_hole_edges,
                   "Fill holes bounded by at most this many edges")
@@ -229,6 +234,12 @@ void RunMeasure(const MeasureArgs& args) {
   const fs::path json = !args.json.empty()
                             ? fs::path(args.json)
                             : mesh_path.parent_path() / "measurements.json";
+  // The source relative to the JSON's folder, so a folder that moves (or a
+  // resumed run in a copy) keeps the same file.
+  measurements.source =
+      fs::absolute(mesh_path)
+          .lexically_relative(fs::absolute(json).parent_path())
+          .generic_string();
   WriteFileAtomically(json, measurements.Json());
   std::printf("wrote %s\n", json.string().c_str());
 }

@@ -16,13 +16,13 @@ add_library(ento3d_mesh
   cloud_cleanup.cc
   cloud_search.cc
   glb_io.cc
+  hybrid_surface.cc
   landmarks.cc
   mesh_export.cc
   mesh_measure.cc
   mesh_pipeline.cc
   mesh_repair.cc
   mesh_simplify.cc
-  mesh_topology.cc
   normal_orientation.cc
   poisson_surface.cc
   surface.cc

@@ -1,14 +1,15 @@
 #include <cstring>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "core/ply_io.h"
 #include "core/test_util.h"
 #include "mesh/glb_io.h"
 #include "mesh/mesh_export.h"
-#include "mesh/mesh_topology.h"
 #include "mesh/test_shapes.h"
 
 namespace ento3d {
@@ -49,6 +50,40 @@ TEST(Export, GlbParsesBackWithTheRightCounts) {
   const std::string json = bytes.substr(20, json_length);
   EXPECT_NE(json.find("\"units\":\"millimetres\""), std::string::npos);
   EXPECT_NE(json.find("\"min\""), std::string::npos);
+  // glTF's unit is the metre: the node scales the mm vertices by 0.001.
+  const nlohmann::json gltf = nlohmann::json::parse(json);
+  const nlohmann::json scale = gltf.at("nodes").at(0).at("scale");
+  ASSERT_EQ(scale.size(), 3u);
+  for (const auto& s : scale) EXPECT_DOUBLE_EQ(s.get<double>(), 0.001);
+}
+
+// A glTF from elsewhere, without our mm note, is read as metres (times its
+// node's scale) and returned in millimetres.
+TEST(Export, ForeignGlbInMetresIsReadAsMillimetres) {
+  const auto dir = testing::FreshTempDir("mesh_export_glb_metres");
+  const TriangleMesh mesh = ColouredSphere();
+  WriteGlb(dir / "m.glb", mesh);
+  const std::string bytes = ReadFileToString(dir / "m.glb");
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  nlohmann::json gltf = nlohmann::json::parse(bytes.substr(20, json_length));
+  gltf["asset"].erase("extras");
+  gltf["nodes"][0]["scale"] = {2.0, 2.0, 2.0};
+  std::string text = gltf.dump();
+  text.resize((text.size() + 3) & ~size_t(3), ' ');
+  const std::string bin = bytes.substr(20 + json_length);
+  std::string out = bytes.substr(0, 12);
+  const uint32_t total = uint32_t(12 + 8 + text.size() + bin.size());
+  const uint32_t length = uint32_t(text.size());
+  std::memcpy(&out[8], &total, 4);
+  out.append(reinterpret_cast<const char*>(&length), 4);
+  out += bytes.substr(16, 4) + text + bin;
+  WriteFileAtomically(dir / "metres.glb", out);
+  const TriangleMesh back = ReadGlb(dir / "metres.glb");
+  ASSERT_EQ(back.vertices.size(), mesh.vertices.size());
+  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+    EXPECT_NEAR((back.vertices[i] - 2000.0f * mesh.vertices[i]).norm(), 0.0f,
+                1e-3f * (1.0f + mesh.vertices[i].norm()));
 }
 
 TEST(Export, CorruptGlbIsRejected) {

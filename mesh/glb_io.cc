@@ -8,7 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "mesh/mesh_topology.h"
+#include "core/mesh_topology.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -22,6 +22,7 @@ constexpr uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
 constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 constexpr size_t kJsonEstimate = 1600;  // bytes; the JSON is small and fixed
+constexpr double kMetresPerMillimetre = 0.001;
 
 size_t Pad4(size_t n) { return (n + 3) & ~size_t(3); }
 
@@ -80,12 +81,20 @@ void WriteGlb(const fs::path& path, const TriangleMesh& mesh,
       mesh.normals.size() == mesh.vertices.size() ? mesh.normals
                                                   : ComputeVertexNormals(mesh);
   json gltf;
+  // glTF's unit is the metre: the vertices stay in millimetres (exactly as
+  // in mesh.ply) and the node scales them, so viewers show true size.
   gltf["asset"] = {{"version", "2.0"},
                    {"generator", generator},
-                   {"extras", {{"units", "millimetres"}}}};
+                   {"extras",
+                    {{"units", "millimetres"},
+                     {"node_scale_to_metres", kMetresPerMillimetre}}}};
   gltf["scene"] = 0;
   gltf["scenes"] = json::array({{{"nodes", {0}}}});
-  gltf["nodes"] = json::array({{{"mesh", 0}, {"name", "specimen"}}});
+  gltf["nodes"] = json::array(
+      {{{"mesh", 0},
+        {"name", "specimen"},
+        {"scale",
+         {kMetresPerMillimetre, kMetresPerMillimetre, kMetresPerMillimetre}}}});
   gltf["bufferViews"] = json::array();
   gltf["accessors"] = json::array();
   std::string bin;
@@ -216,6 +225,17 @@ TriangleMesh ReadGlb(const fs::path& path) {
     const char* positions =
         accessor_data(attributes.at("POSITION"), kFloat, "VEC3", 12, &n);
     mesh.vertices = ReadVec3(positions, n);
+    // Our files say their vertices are in mm; any other glTF is in metres
+    // times the first node's scale.
+    const json extras = gltf.at("asset").value("extras", json::object());
+    if (extras.value("units", std::string()) != "millimetres") {
+      double scale = 1.0;
+      if (gltf.contains("nodes") && !gltf["nodes"].empty() &&
+          gltf["nodes"][0].contains("scale"))
+        scale = gltf["nodes"][0]["scale"].at(0).get<double>();
+      for (Eigen::Vector3f& v : mesh.vertices)
+        v *= static_cast<float>(scale / kMetresPerMillimetre);
+    }
     if (attributes.contains("NORMAL")) {
       size_t m = 0;
       const char* normals =

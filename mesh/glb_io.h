@@ -1,7 +1,8 @@
 // glTF 2.0 binary (.glb) written by the project: one mesh, one primitive
 // with POSITION, NORMAL, COLOR_0 (normalised unsigned bytes) and uint32
 // indices; a JSON chunk and a BIN chunk. Positions are in millimetres (the
-// asset's extras say so; glTF viewers that assume metres see it 1000x big).
+// asset's extras say so) and the node scales them by 0.001 into glTF's
+// metres, so viewers show the specimen at its true size.
 #pragma once
 
 #include <filesystem>
@@ -23,7 +24,8 @@ void WriteGlb(const std::filesystem::path& path, const TriangleMesh& mesh,
 // Parses a .glb as WriteGlb writes it (and as the glTF spec allows for one
 // triangle primitive): checks the header, chunk lengths and types, the
 // accessors' bounds against the buffer views. Throws FormatError naming the
-// file and what is wrong.
+// file and what is wrong. Returns millimetres: a file that does not say its
+// vertices are in mm is taken as glTF metres times its first node's scale.
 TriangleMesh ReadGlb(const std::filesystem::path& path);
 
 }  // namespace ento3d

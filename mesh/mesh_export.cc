@@ -11,9 +11,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "core/ply_io.h"
 #include "mesh/glb_io.h"
-#include "mesh/mesh_topology.h"
 
 namespace fs = std::filesystem;
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "core/mesh_topology.h"
 #include "mesh/landmarks.h"
-#include "mesh/mesh_topology.h"
 
 namespace ento3d {
 

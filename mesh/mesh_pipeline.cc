@@ -184,8 +184,8 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
     clean = cloud;
   } else {
     clean = CleanCloud(cloud, options.cleanup, centres, &s.cleanup, source);
+    LogInfo(s.cleanup.Report());
   }
-  LogInfo(s.cleanup.Report());
   TriangleMesh mesh =
       ReconstructSurface(clean, options.surface, &s.surface, source);
   LogInfo(s.surface.Report());
@@ -231,6 +231,17 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   json sidecar;
   sidecar["units"] = "mm";
   sidecar["scale_source"] = options.scale_source;
+  if (options.write_glb) {
+    // glTF's unit is the metre: mesh.glb keeps mm vertices under a node
+    // scale of 0.001.
+    sidecar["glb"] = {{"file", "mesh.glb"},
+                      {"units", "m"},
+                      {"vertex_units", "mm"},
+                      {"node_scale", 0.001},
+                      {"faces", s.web_faces},
+                      {"bytes", s.web_bytes},
+                      {"budget_bytes", options.web_budget_bytes}};
+  }
   sidecar["watertight"] = s.topology.IsWatertight();
   sidecar["vertices"] = mesh.vertices.size();
   sidecar["faces"] = mesh.faces.size();

@@ -10,11 +10,11 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/mesh_topology.h"
 #include "core/reconstruction.h"
 #include "mesh/cloud_cleanup.h"
 #include "mesh/mesh_repair.h"
 #include "mesh/mesh_simplify.h"
-#include "mesh/mesh_topology.h"
 #include "mesh/surface.h"
 #include "mesh/vertex_colour.h"
 

@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "core/progress.h"
 #include "mesh/internal/cgal_mesh.h"
-#include "mesh/mesh_topology.h"
 
 namespace ento3d {
 namespace {

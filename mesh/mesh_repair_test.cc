@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "mesh/mesh_simplify.h"
-#include "mesh/mesh_topology.h"
 #include "mesh/test_shapes.h"
 
 namespace ento3d {

@@ -28,6 +28,7 @@ TEST(Pipeline, WritesEveryFileWithProvenance) {
   PointCloud cloud = ColouredEllipsoid(15000);
   cloud.normals.clear();  // estimated and MST-oriented
   MeshPipelineOptions options;
+  options.surface.method = SurfaceMethod::kPoisson;
   options.simplify.target_faces = 1200;
   options.web_budget_bytes = 20000;
   MeshInputs inputs;
@@ -59,6 +60,10 @@ TEST(Pipeline, WritesEveryFileWithProvenance) {
   const auto sidecar =
       nlohmann::json::parse(ReadFileToString(dir / "mesh" / "mesh.json"));
   EXPECT_EQ(sidecar["units"], "mm");
+  EXPECT_EQ(sidecar["glb"]["units"], "m");
+  EXPECT_DOUBLE_EQ(sidecar["glb"]["node_scale"].get<double>(), 0.001);
+  EXPECT_LE(sidecar["glb"]["bytes"].get<size_t>(),
+            sidecar["glb"]["budget_bytes"].get<size_t>());
   EXPECT_EQ(sidecar["provenance"]["input_files"][0], "synthetic.ply");
   EXPECT_FALSE(
       sidecar["provenance"]["versions"]["cgal"].get<std::string>().empty());
@@ -84,6 +89,7 @@ TEST(Pipeline, BadInputLeavesNoFiles) {
                Error);
   MeshPipelineOptions skip;
   skip.skip_cleanup = true;
+  skip.surface.method = SurfaceMethod::kPoisson;  // needs the normals
   PointCloud no_normals = testing::SampleEllipsoid(500, {1, 1, 1});
   no_normals.normals.clear();
   EXPECT_THROW(

@@ -7,19 +7,21 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "core/progress.h"
 #include "mesh/cloud_search.h"
-#include "mesh/mesh_topology.h"
 
 namespace ento3d {
 namespace {
 
 constexpr size_t kMinPoints = 10;
 
-// Flips each face-connected component whose faces disagree with the cloud's
-// normals (advancing front orients components consistently but not
-// necessarily outward).
-void OrientComponentsByNormals(const PointCloud& cloud, TriangleMesh* mesh) {
+}  // namespace
+
+// Advancing front orients components consistently but not necessarily
+// outward.
+void internal::OrientComponentsByNormals(const PointCloud& cloud,
+                                         TriangleMesh* mesh) {
   if (!cloud.HasNormals() || mesh->faces.empty()) return;
   // Components by shared vertices (cheaper than edges and enough here).
   std::vector<int> parent(mesh->vertices.size());
@@ -46,18 +48,26 @@ void OrientComponentsByNormals(const PointCloud& cloud, TriangleMesh* mesh) {
   }
 }
 
-}  // namespace
-
 std::string SurfaceMethodName(SurfaceMethod method) {
-  return method == SurfaceMethod::kPoisson ? "poisson" : "advancing-front";
+  switch (method) {
+    case SurfaceMethod::kPoisson:
+      return "poisson";
+    case SurfaceMethod::kAdvancingFront:
+      return "advancing-front";
+    case SurfaceMethod::kHybrid:
+      return "hybrid";
+  }
+  return "?";
 }
 
 SurfaceMethod ParseSurfaceMethod(const std::string& name) {
   if (name == "poisson") return SurfaceMethod::kPoisson;
   if (name == "advancing-front" || name == "af")
     return SurfaceMethod::kAdvancingFront;
+  if (name == "hybrid") return SurfaceMethod::kHybrid;
   throw OptionError(StrCat("surface method '", name,
-                           "' is unknown: use poisson or advancing-front"));
+                           "' is unknown: use poisson, advancing-front or "
+                           "hybrid"));
 }
 
 bool SurfaceOptions::Check(std::string* error) const {
@@ -85,17 +95,28 @@ bool SurfaceOptions::Check(std::string* error) const {
   if (!(af_max_edge_factor >= 0.0))
     return fail(
         StrCat("af_max_edge_factor = ", af_max_edge_factor, ": must be >= 0"));
+  if (!(hybrid_unexplained_factor > 0.0 &&
+        hybrid_region_factor >= hybrid_unexplained_factor))
+    return fail(
+        StrCat("hybrid_unexplained_factor = ", hybrid_unexplained_factor,
+               ", hybrid_region_factor = ", hybrid_region_factor,
+               ": need 0 < unexplained <= region"));
   return true;
 }
 
 std::string SurfaceSummary::Report() const {
-  return StrCat("surface (", method, "): ", input_points, " points, spacing ",
-                spacing_mm, " mm -> ", vertices, " vertices, ", faces, " faces",
-                faces_trimmed > 0
-                    ? StrCat(" (", faces_trimmed, " of ", faces_before_trim,
-                             " trimmed far from the points)")
-                    : std::string(),
-                " (", FormatDuration(seconds), ")");
+  return StrCat(
+      "surface (", method, "): ", input_points, " points, spacing ", spacing_mm,
+      " mm -> ", vertices, " vertices, ", faces, " faces",
+      faces_trimmed > 0 ? StrCat(" (", faces_trimmed, " of ", faces_before_trim,
+                                 " trimmed far from the points)")
+                        : std::string(),
+      front_faces > 0
+          ? StrCat("; ", unexplained_points,
+                   " points off the Poisson surface, ", front_points,
+                   " re-meshed by advancing front into ", front_faces, " faces")
+          : std::string(),
+      " (", FormatDuration(seconds), ")");
 }
 
 size_t internal::TrimFarFaces(const PointCloud& cloud, double max_distance,
@@ -135,7 +156,7 @@ TriangleMesh ReconstructSurface(const PointCloud& cloud,
     Require(cloud.points[i].allFinite(), source, ": point ", i,
             " has a non-finite coordinate; run the clean-up first");
   }
-  if (options.method == SurfaceMethod::kPoisson) {
+  if (options.method != SurfaceMethod::kAdvancingFront) {
     Require(cloud.HasNormals(), source,
             ": has no normals, which Poisson reconstruction needs; run the "
             "clean-up (it estimates them) or use advancing-front");
@@ -155,10 +176,18 @@ TriangleMesh ReconstructSurface(const PointCloud& cloud,
       s.faces_trimmed = internal::TrimFarFaces(
           cloud, options.trim_factor * s.spacing_mm, &mesh);
     }
+  } else if (options.method == SurfaceMethod::kHybrid) {
+    internal::HybridStats stats;
+    mesh = internal::HybridSurface(cloud, options, s.spacing_mm, &stats);
+    s.faces_before_trim = stats.poisson_faces + stats.front_faces;
+    s.faces_trimmed = stats.faces_cut;
+    s.unexplained_points = stats.unexplained_points;
+    s.front_points = stats.thin_points;
+    s.front_faces = stats.front_faces;
   } else {
     mesh = internal::AdvancingFrontSurface(cloud, options, s.spacing_mm);
     s.faces_before_trim = mesh.faces.size();
-    OrientComponentsByNormals(cloud, &mesh);
+    internal::OrientComponentsByNormals(cloud, &mesh);
     RemoveUnusedVertices(&mesh);
   }
   Require(!mesh.faces.empty(), "surface reconstruction of ", source, " (",

@@ -1,6 +1,7 @@
 // Surface reconstruction from an oriented cloud (CGAL): Poisson (default),
-// trimmed where it strays from the points, or advancing front, which
-// interpolates the points and keeps thin parts (legs, antennae) thin.
+// trimmed where it strays from the points; advancing front, which
+// interpolates the points and keeps thin parts (legs, antennae) thin; or a
+// hybrid of the two (Poisson body, advancing-front thin parts).
 #pragma once
 
 #include <string>
@@ -12,14 +13,19 @@ namespace ento3d {
 enum class SurfaceMethod {
   kPoisson,         // smooth, closed; trimmed far from the points
   kAdvancingFront,  // interpolating; keeps thin tubes; may be open
+  kHybrid,          // Poisson where it explains the points, else front
 };
 
-// "poisson" / "advancing-front"; ParseSurfaceMethod throws OptionError.
+// "poisson" / "advancing-front" / "hybrid"; ParseSurfaceMethod throws
+// OptionError.
 std::string SurfaceMethodName(SurfaceMethod method);
 SurfaceMethod ParseSurfaceMethod(const std::string& name);
 
 struct SurfaceOptions {
-  SurfaceMethod method = SurfaceMethod::kPoisson;
+  // Advancing front by default: on true-depth clouds of the synthetic
+  // specimen it scores chamfer 0.14 ground px against Poisson's 1.09, keeps
+  // every leg and antenna, and is 4x faster (bench/mesh_quality_bench).
+  SurfaceMethod method = SurfaceMethod::kAdvancingFront;
   // Neighbours defining the average spacing that scales the criteria below.
   int spacing_k = 6;
   // Poisson meshing criteria (CGAL Surface_mesher): minimum triangle angle
@@ -37,8 +43,15 @@ struct SurfaceOptions {
   double af_radius_ratio_bound = 5.0;
   double af_beta = 0.52;
   // Advancing front: triangles with an edge longer than this multiple of the
-  // spacing are not created (0 = no limit); keeps gaps open.
-  double af_max_edge_factor = 0.0;
+  // spacing are not created (0 = no limit); keeps gaps open, so noisy
+  // clouds get no webs between legs.
+  double af_max_edge_factor = 5.0;
+  // Hybrid: points farther than this many spacings from the Poisson surface
+  // are "unexplained" (a leg Poisson shrank or dropped); Poisson faces and
+  // points within hybrid_region_factor spacings of them are re-meshed by
+  // advancing front.
+  double hybrid_unexplained_factor = 3.0;
+  double hybrid_region_factor = 6.0;
 
   bool Check(std::string* error) const;
 };
@@ -49,6 +62,11 @@ struct SurfaceSummary {
   double spacing_mm = 0.0;
   size_t faces_before_trim = 0;
   size_t faces_trimmed = 0;
+  // Hybrid only: points Poisson left out, points and faces re-meshed by
+  // advancing front.
+  size_t unexplained_points = 0;
+  size_t front_points = 0;
+  size_t front_faces = 0;
   size_t vertices = 0;
   size_t faces = 0;
   double seconds = 0.0;
@@ -74,6 +92,20 @@ TriangleMesh AdvancingFrontSurface(const PointCloud& cloud,
 // and then unused vertices; returns the number of faces removed.
 size_t TrimFarFaces(const PointCloud& cloud, double max_distance,
                     TriangleMesh* mesh);
+// Flips each face-connected component of `mesh` (whose vertices are the
+// cloud's points) whose faces disagree with the cloud's normals.
+void OrientComponentsByNormals(const PointCloud& cloud, TriangleMesh* mesh);
+
+struct HybridStats {
+  size_t poisson_faces = 0;       // before cutting
+  size_t faces_cut = 0;           // Poisson faces replaced or trimmed
+  size_t unexplained_points = 0;  // far from the Poisson surface
+  size_t thin_points = 0;         // re-meshed by advancing front
+  size_t front_faces = 0;
+};
+TriangleMesh HybridSurface(const PointCloud& cloud,
+                           const SurfaceOptions& options, double spacing,
+                           HybridStats* stats);
 std::string CgalVersion();
 }  // namespace internal
 

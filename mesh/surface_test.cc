@@ -5,18 +5,24 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "mesh/mesh_repair.h"
-#include "mesh/mesh_topology.h"
 #include "mesh/test_shapes.h"
 
 namespace ento3d {
 namespace {
 
+SurfaceOptions Poisson() {
+  SurfaceOptions options;
+  options.method = SurfaceMethod::kPoisson;
+  return options;
+}
+
 TEST(Surface, PoissonSphereMatchesAreaAndVolume) {
   const double r = 1.0;
   const PointCloud cloud = testing::SampleEllipsoid(20000, {r, r, r});
   SurfaceSummary summary;
-  TriangleMesh mesh = ReconstructSurface(cloud, SurfaceOptions{}, &summary);
+  TriangleMesh mesh = ReconstructSurface(cloud, Poisson(), &summary);
   mesh = RepairMesh(mesh, MeshRepairOptions{}, nullptr);
   const MeshTopology topology = AnalyzeTopology(mesh);
   ASSERT_TRUE(topology.IsWatertight()) << topology.Report();
@@ -32,7 +38,7 @@ TEST(Surface, PoissonSphereMatchesAreaAndVolume) {
 TEST(Surface, PoissonTorusKeepsItsHole) {
   const double big = 2.0, small = 0.6;
   const PointCloud cloud = testing::SampleTorus(25000, big, small);
-  TriangleMesh mesh = ReconstructSurface(cloud, SurfaceOptions{}, nullptr);
+  TriangleMesh mesh = ReconstructSurface(cloud, Poisson(), nullptr);
   mesh = RepairMesh(mesh, MeshRepairOptions{}, nullptr);
   const MeshTopology topology = AnalyzeTopology(mesh);
   ASSERT_TRUE(topology.IsWatertight()) << topology.Report();
@@ -56,8 +62,7 @@ TEST(Surface, TrimRemovesTheBubbleOverAGap) {
     half.normals.push_back(full.normals[i]);
   }
   SurfaceSummary summary;
-  const TriangleMesh mesh =
-      ReconstructSurface(half, SurfaceOptions{}, &summary);
+  const TriangleMesh mesh = ReconstructSurface(half, Poisson(), &summary);
   EXPECT_GT(summary.faces_trimmed, 0u) << summary.Report();
   for (const Eigen::Vector3f& v : mesh.vertices) EXPECT_GT(v.z(), -0.1f);
   const double half_area = 2 * M_PI;
@@ -98,8 +103,7 @@ TEST(Surface, PoissonKeepsAThinTubeNearItsRadius) {
   const double radius = 0.1, length = 2.0;
   const PointCloud cloud = testing::SampleCapsule(radius, length, 0.012);
   SurfaceSummary summary;
-  const TriangleMesh mesh =
-      ReconstructSurface(cloud, SurfaceOptions{}, &summary);
+  const TriangleMesh mesh = ReconstructSurface(cloud, Poisson(), &summary);
   double sum = 0.0;
   size_t count = 0;
   for (const Eigen::Vector3f& v : mesh.vertices) {
@@ -111,12 +115,70 @@ TEST(Surface, PoissonKeepsAThinTubeNearItsRadius) {
   EXPECT_NEAR(sum / count, radius, 0.3 * radius) << summary.Report();
 }
 
+// A body with a thin leg: the hybrid keeps the body's Poisson surface and
+// re-meshes by advancing front where points are off it. A small
+// unexplained factor forces that path here (this clean leg is one Poisson
+// keeps by itself); the leg must then be covered along its length, thin,
+// and the body still there.
+TEST(Surface, HybridMeshesTheLegByAdvancingFront) {
+  const double radius = 0.05, length = 1.5, body = 1.0;
+  PointCloud cloud;
+  const PointCloud sphere = testing::SampleEllipsoid(8000, {body, body, body});
+  for (size_t i = 0; i < sphere.size(); ++i) {
+    if (std::hypot(sphere.points[i].x(), sphere.points[i].y()) < radius &&
+        sphere.points[i].z() > 0)
+      continue;  // under the leg
+    cloud.points.push_back(sphere.points[i]);
+    cloud.normals.push_back(sphere.normals[i]);
+  }
+  const PointCloud leg = testing::SampleCapsule(radius, length, 0.015);
+  std::vector<Eigen::Vector3f> leg_surface;
+  for (size_t i = 0; i < leg.size(); ++i) {
+    Eigen::Vector3f p = leg.points[i];
+    p.z() += 0.9f;  // from inside the body to 1.4 mm above it
+    if (p.norm() < body) continue;
+    cloud.points.push_back(p);
+    cloud.normals.push_back(leg.normals[i]);
+    if (p.z() > 1.2f && p.z() < 2.3f && i % 4 == 0) leg_surface.push_back(p);
+  }
+  SurfaceOptions options;
+  options.method = SurfaceMethod::kHybrid;
+  options.hybrid_unexplained_factor = 0.5;
+  options.hybrid_region_factor = 3.0;
+  SurfaceSummary summary;
+  const TriangleMesh mesh = ReconstructSurface(cloud, options, &summary);
+  EXPECT_EQ(summary.method, "hybrid");
+  EXPECT_GT(summary.front_faces, 0u) << summary.Report();
+  size_t covered = 0;
+  for (const Eigen::Vector3f& p : leg_surface) {
+    float best = 1e9f;
+    for (const Eigen::Vector3f& v : mesh.vertices)
+      if (std::abs(v.z() - p.z()) < 0.05f)
+        best = std::min(best, (v - p).norm());
+    if (best < 0.02f) ++covered;
+  }
+  EXPECT_GT(covered, leg_surface.size() * 9 / 10) << summary.Report();
+  double sum = 0.0;
+  size_t count = 0;
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    if (v.z() < 1.3f || v.z() > 2.2f) continue;
+    sum += std::hypot(v.x(), v.y());
+    ++count;
+  }
+  ASSERT_GT(count, 50u) << summary.Report();
+  EXPECT_NEAR(sum / count, radius, 0.3 * radius) << summary.Report();
+  size_t body_vertices = 0;
+  for (const Eigen::Vector3f& v : mesh.vertices)
+    if (v.z() < -0.5f && std::abs(v.norm() - body) < 0.02f) ++body_vertices;
+  EXPECT_GT(body_vertices, 20u) << summary.Report();
+}
+
 TEST(Surface, BadInputGivesClearErrors) {
   PointCloud cloud = testing::SampleEllipsoid(500, {1, 1, 1});
   PointCloud no_normals = cloud;
   no_normals.normals.clear();
   try {
-    ReconstructSurface(no_normals, SurfaceOptions{}, nullptr, "fused.ply");
+    ReconstructSurface(no_normals, Poisson(), nullptr, "fused.ply");
     FAIL() << "no error without normals";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("has no normals"), std::string::npos);
@@ -124,13 +186,18 @@ TEST(Surface, BadInputGivesClearErrors) {
   PointCloud three;
   three.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   three.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
-  EXPECT_THROW(ReconstructSurface(three, SurfaceOptions{}, nullptr), Error);
+  EXPECT_THROW(ReconstructSurface(three, Poisson(), nullptr), Error);
   PointCloud nan = cloud;
   nan.points[3].y() = std::nanf("");
-  EXPECT_THROW(ReconstructSurface(nan, SurfaceOptions{}, nullptr), Error);
+  EXPECT_THROW(ReconstructSurface(nan, Poisson(), nullptr), Error);
   EXPECT_THROW(ParseSurfaceMethod("marching-cubes"), OptionError);
   EXPECT_EQ(ParseSurfaceMethod("advancing-front"),
             SurfaceMethod::kAdvancingFront);
+  EXPECT_EQ(ParseSurfaceMethod("hybrid"), SurfaceMethod::kHybrid);
+  PointCloud hybrid_no_normals = no_normals;
+  SurfaceOptions hybrid;
+  hybrid.method = SurfaceMethod::kHybrid;
+  EXPECT_THROW(ReconstructSurface(hybrid_no_normals, hybrid, nullptr), Error);
 }
 
 }  // namespace

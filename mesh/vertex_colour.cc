@@ -11,9 +11,9 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "core/progress.h"
 #include "mesh/cloud_search.h"
-#include "mesh/mesh_topology.h"
 
 namespace ento3d {
 namespace {
