@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/posed_views.h"
+#include "colmap_bridge/model_io.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/logging.h"
@@ -38,6 +39,7 @@ std::vector<MvsView> LoadViews(const fs::path& folder,
     MvsView view;
     view.image_id = id;
     view.name = fs::path(image.name).stem().string();
+    view.image_name = image.name;
     view.camera = poses.camera(image.camera_id);
     view.cam_from_world = image.cam_from_world;
     view.color = ReadImage(path, ImageReadMode::kColor);
@@ -61,6 +63,28 @@ std::vector<MvsView> LoadViews(const fs::path& folder,
   return views;
 }
 
+// Completes `out` as a COLMAP dense workspace beside the maps that
+// WriteDaisyMvsResult wrote: sparse/ (the poses used) and images/ (a link
+// to the specimen's images), so `colmap stereo_fusion --workspace_path OUT
+// --input_type geometric` fuses our depth maps as a second opinion.
+void WriteColmapWorkspaceModel(const fs::path& folder,
+                               const Reconstruction& poses,
+                               const fs::path& out) {
+  WriteModel(out / "sparse", poses, ModelFormat::kBinary);
+  std::error_code ec;
+  const fs::path images = out / "images";
+  if (!fs::exists(images, ec))
+    fs::create_directory_symlink(fs::absolute(folder / "images"), images, ec);
+  if (ec)
+    LogWarning(images.string(), ": could not link the images: ", ec.message());
+  // COLMAP finds overlapping views through shared sparse points only.
+  if (poses.points3D().empty()) {
+    LogInfo(
+        "COLMAP workspace: the poses have no sparse points; give `colmap "
+        "stereo_fusion` --StereoFusion.min_num_pixels 1");
+  }
+}
+
 void RunDensify(const DensifyCommandOptions& options) {
   const fs::path folder(options.folder);
   std::string source;
@@ -76,6 +100,7 @@ void RunDensify(const DensifyCommandOptions& options) {
   const fs::path out =
       options.out.empty() ? folder / "dense" : fs::path(options.out);
   WriteDaisyMvsResult(result, views, out);
+  WriteColmapWorkspaceModel(folder, poses, out);
   std::printf("%s", result.summary.Report().c_str());
   std::printf(
       "wrote %s (cloud) and per-view depth, confidence and normal maps\n",
@@ -112,6 +137,23 @@ void AddDensifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--consistency-px", m.consistency_ground_px,
                   "Depth agreement tolerance, in ground pixels")
+      ->capture_default_str();
+  cmd->add_option("--daisy-radius", m.daisy.radius,
+                  "DAISY descriptor radius in pixels (smaller: less bias on "
+                  "curved parts at low resolution)")
+      ->capture_default_str();
+  cmd->add_option("--shading-sigma", m.shading_removal_sigma,
+                  "Divide images by their blur of this sigma before matching "
+                  "(0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--refine-steps", m.refinement_steps,
+                  "Sub-sample refinement steps per sample (0 = parabola only)")
+      ->capture_default_str();
+  cmd->add_option("--cross-view", m.cross_view_min_views,
+                  "Neighbour depth maps that must confirm a depth (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--cross-view-px", m.cross_view_ground_px,
+                  "Cross-view agreement tolerance, in ground pixels")
       ->capture_default_str();
   cmd->add_option(
          "--mask-misses", m.allowed_mask_misses,

@@ -23,9 +23,13 @@ Reconstruction LoadPoses(const fs::path& folder, const std::string& source,
   }
   if (chosen == "truth") return ReadPosesJson(folder / "truth" / "poses.json");
   if (chosen == "sparse") {
-    throw OptionError(StrCat(folder.string(),
-                             "/sparse: reading COLMAP models needs "
-                             "colmap_bridge; use --poses rig or truth"));
+    // The refined model: sparse/ itself or COLMAP's sparse/0.
+    for (const fs::path& model : {folder / "sparse", folder / "sparse" / "0"})
+      if (IsModelFolder(model)) return ReadModel(model);
+    throw FileError(
+        StrCat(folder.string(),
+               "/sparse: no COLMAP model (cameras, images, "
+               "points3D); run `ento3d refine` or use --poses rig"));
   }
   throw OptionError(
       StrCat("--poses ", source, ": unknown pose source; ", kPoseSourceHelp));

@@ -1,10 +1,12 @@
 # daisy_mvs: dense multi-view stereo with DAISY descriptors. Depends on core.
 add_library(ento3d_daisy_mvs
+  colmap_depth_map.cc
   daisy_descriptor.cc
   daisy_layers.cc
   daisy_mvs.cc
   daisy_options.cc
   daisy_reference.cc
+  depth_consistency.cc
   epipolar_matcher.cc
   mvs_options.cc
   mvs_view.cc

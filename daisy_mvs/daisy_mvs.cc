@@ -8,11 +8,14 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/logging.h"
 #include "core/ply_io.h"
 #include "core/progress.h"
+#include "daisy_mvs/colmap_depth_map.h"
+#include "daisy_mvs/depth_consistency.h"
 #include "daisy_mvs/epipolar_matcher.h"
 
 namespace ento3d {
@@ -21,6 +24,18 @@ namespace {
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
       .count();
+}
+
+// The image divided by its local mean (Gaussian of `sigma`), scaled to
+// 8 bits around 128: texture without the smooth, view-dependent shading.
+cv::Mat RemoveShading(const cv::Mat& gray, double sigma) {
+  if (sigma <= 0) return gray;
+  cv::Mat value, mean;
+  gray.convertTo(value, CV_32F, 1.0, 1.0);
+  cv::GaussianBlur(value, mean, cv::Size(0, 0), sigma);
+  cv::Mat ratio = value / mean, out;
+  ratio.convertTo(out, CV_8U, 96.0, 32.0);  // ratio 1 -> 128
+  return out;
 }
 
 // Dense descriptors of the views in flight, least recently used evicted
@@ -38,7 +53,8 @@ class DescriptorCache {
       const auto start = std::chrono::steady_clock::now();
       const cv::Rect roi = cv::boundingRect(masks_[view]);
       auto dense = std::make_unique<DenseDaisy>(ComputeDenseDaisy(
-          views_[view].gray, masks_[view], roi, options_.daisy));
+          RemoveShading(views_[view].gray, options_.shading_removal_sigma),
+          masks_[view], roi, options_.daisy));
       *seconds_ += Seconds(start);
       bytes_ += dense->MemoryBytes();
       it = entries_.emplace(view, std::move(dense)).first;
@@ -189,6 +205,18 @@ PointCloud FuseDepths(const std::vector<MvsView>& views,
 
 }  // namespace
 
+PointCloud FuseViewDepths(const std::vector<MvsView>& views,
+                          const std::vector<ViewDepth>& depths,
+                          const DaisyMvsOptions& options,
+                          long* removed_by_masks) {
+  long removed = 0;
+  PointCloud cloud =
+      FuseDepths(views, depths, DilatedMasks(views, options.mask_dilation_px),
+                 options.allowed_mask_misses, &removed);
+  if (removed_by_masks != nullptr) *removed_by_masks = removed;
+  return cloud;
+}
+
 std::string DaisyMvsSummary::Report() const {
   std::ostringstream out;
   out << "daisy_mvs: " << views_with_depth << "/" << views
@@ -196,7 +224,8 @@ std::string DaisyMvsSummary::Report() const {
       << removed_by_masks << " removed by the masks)\n"
       << "  pair depths: " << accepted_pair_depths << " of " << matched_pixels
       << " pixels unambiguous; " << consistent_depths << " consistent; "
-      << descriptor_comparisons << " descriptor comparisons\n"
+      << descriptor_comparisons << " descriptor comparisons; "
+      << removed_by_cross_view << " removed by cross-view consistency\n"
       << "  depth range: sphere at (" << sphere.centre.transpose()
       << ") radius " << sphere.radius << "\n"
       << "  time: descriptors " << seconds_descriptors << " s, matching "
@@ -236,6 +265,7 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
     }
   }
   DescriptorCache cache(views, masks, options, &summary.seconds_descriptors);
+  std::vector<std::vector<int>> view_neighbours(views.size());
   Progress progress("densify views", static_cast<long>(views.size()));
   for (int i = 0; i < static_cast<int>(views.size()); ++i) {
     if (!usable[i]) {
@@ -259,10 +289,12 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       progress.Advance();
       continue;
     }
+    view_neighbours[i] = neighbours;
     std::vector<int> keep = neighbours;
     keep.push_back(i);
     const DenseDaisy& ref_desc = cache.Get(i, keep);
     std::vector<PairDepth> pairs;
+    long view_pixels = 0;
     for (int j : neighbours) {
       const DenseDaisy& nbr_desc = cache.Get(j, keep);
       const auto t = std::chrono::steady_clock::now();
@@ -271,21 +303,41 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
                                 nbr_desc, summary.sphere, options, &stats));
       summary.seconds_matching += Seconds(t);
       summary.matched_pixels += stats.pixels;
+      view_pixels += stats.pixels_in_range;
       summary.accepted_pair_depths += stats.accepted;
       summary.descriptor_comparisons += stats.samples;
+    }
+    if (view_pixels == 0) {
+      summary.warnings.push_back(
+          StrCat("view ", views[i].name,
+                 ": empty depth range (no masked ray meets the bounding "
+                 "sphere); skipped"));
+      progress.Advance();
+      continue;
     }
     const auto t = std::chrono::steady_clock::now();
     ViewDepth vd =
         CombinePairDepths(pairs, views[i].camera.MeanFocalLength(), options);
-    ComputeDepthNormals(views[i].camera, &vd);
     summary.seconds_consistency += Seconds(t);
-    const long consistent = cv::countNonZero(vd.depth > 0);
-    summary.consistent_depths += consistent;
-    summary.views_with_depth += consistent > 0;
+    summary.consistent_depths += cv::countNonZero(vd.depth > 0);
     result.depths[i] = std::move(vd);
     progress.Advance();
   }
   progress.Finish();
+  {
+    const auto t = std::chrono::steady_clock::now();
+    const CrossViewConsistencyStats stats = FilterByCrossViewConsistency(
+        views, view_neighbours, options, &result.depths);
+    summary.removed_by_cross_view = stats.removed;
+    for (size_t i = 0; i < views.size(); ++i) {
+      ViewDepth& vd = result.depths[i];
+      if (vd.depth.empty()) continue;
+      ComputeDepthNormals(views[i].camera, &vd);
+      const long kept = cv::countNonZero(vd.depth > 0);
+      summary.views_with_depth += kept > 0;
+    }
+    summary.seconds_consistency += Seconds(t);
+  }
   const auto t = std::chrono::steady_clock::now();
   result.fused =
       FuseDepths(views, result.depths, masks, options.allowed_mask_misses,
@@ -300,10 +352,20 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
 void WriteDaisyMvsResult(const DaisyMvsResult& result,
                          const std::vector<MvsView>& views,
                          const std::filesystem::path& dense_dir) {
+  std::string fusion_cfg;
   for (size_t i = 0; i < views.size(); ++i) {
     const ViewDepth& vd = result.depths[i];
     if (vd.depth.empty()) continue;
     const std::string& name = views[i].name;
+    const std::string colmap_name = views[i].ImageName() + ".geometric.bin";
+    const std::filesystem::path stereo = dense_dir / "stereo";
+    WriteColmapMap(stereo / "depth_maps" / colmap_name, vd.depth);
+    WriteColmapMap(stereo / "confidence_maps" / colmap_name, vd.confidence);
+    WriteColmapMap(stereo / "normal_maps" / colmap_name,
+                   vd.normal.empty()
+                       ? cv::Mat(vd.depth.size(), CV_32FC3, cv::Scalar(0, 0, 0))
+                       : vd.normal);
+    fusion_cfg += views[i].ImageName() + "\n";
     WriteFloatMap(dense_dir / "depth" / (name + ".pfm"), vd.depth);
     WriteFloatMap(dense_dir / "confidence" / (name + ".pfm"), vd.confidence);
     if (!vd.normal.empty())
@@ -319,6 +381,7 @@ void WriteDaisyMvsResult(const DaisyMvsResult& result,
     preview.setTo(cv::Scalar(0, 0, 0), vd.depth <= 0);
     WriteImage(dense_dir / "depth_preview" / (name + ".png"), preview);
   }
+  WriteFileAtomically(dense_dir / "stereo" / "fusion.cfg", fusion_cfg);
   WritePlyPointCloud(dense_dir / "fused.ply", result.fused);
 }
 

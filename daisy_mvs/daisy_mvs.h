@@ -21,7 +21,8 @@ struct DaisyMvsSummary {
   long matched_pixels = 0;            // reference pixels tried, all pairs
   long accepted_pair_depths = 0;      // passed the ratio test
   long descriptor_comparisons = 0;
-  long consistent_depths = 0;  // passed the consistency test
+  long consistent_depths = 0;      // passed the consistency test
+  long removed_by_cross_view = 0;  // then failed the cross-view test
   long fused_points = 0;
   long removed_by_masks = 0;
   double seconds_descriptors = 0;
@@ -49,9 +50,20 @@ DaisyMvsResult RunDaisyMvs(
     const std::vector<MvsView>& views, const DaisyMvsOptions& options,
     const std::vector<Eigen::Vector3d>& sparse_points = {});
 
+// Fuses per-view depth maps (as RunDaisyMvs returns them) into one cloud,
+// keeping points inside the dilated masks of all views but
+// options.allowed_mask_misses; to compare carvings without matching again.
+PointCloud FuseViewDepths(const std::vector<MvsView>& views,
+                          const std::vector<ViewDepth>& depths,
+                          const DaisyMvsOptions& options,
+                          long* removed_by_masks = nullptr);
+
 // Writes dense/depth/NAME.pfm, dense/confidence/NAME.pfm,
 // dense/normal/NAME.pfm, dense/depth_preview/NAME.png and dense/fused.ply
-// under `dense_dir`, atomically.
+// under `dense_dir`, atomically; and the same maps in COLMAP's format as
+// stereo/{depth_maps,normal_maps,confidence_maps}/IMAGE.geometric.bin with
+// stereo/fusion.cfg, so that with sparse/ and images/ beside them (the
+// caller's job) `dense_dir` is a workspace for `colmap stereo_fusion`.
 void WriteDaisyMvsResult(const DaisyMvsResult& result,
                          const std::vector<MvsView>& views,
                          const std::filesystem::path& dense_dir);

@@ -1,13 +1,18 @@
 #include "daisy_mvs/daisy_mvs.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/image_io.h"
 #include "core/ply_io.h"
 #include "core/rig_model.h"
 #include "core/test_util.h"
+#include "daisy_mvs/colmap_depth_map.h"
 #include "daisy_mvs/epipolar_matcher.h"
 
 namespace ento3d {
@@ -179,6 +184,16 @@ TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {
   EXPECT_EQ(alone.summary.views_with_depth, 0);
   EXPECT_FALSE(alone.summary.warnings.empty());
 
+  // A depth range that misses the scene: every view warns, none crashes.
+  DaisyMvsOptions away = options;
+  away.bounding_sphere_radius = 1;
+  away.bounding_sphere_centre[0] = 500;
+  const DaisyMvsResult missed = RunDaisyMvs(scene.views, away);
+  EXPECT_EQ(missed.summary.views_with_depth, 0);
+  ASSERT_EQ(missed.summary.warnings.size(), scene.views.size());
+  for (const std::string& w : missed.summary.warnings)
+    EXPECT_EQ(w.rfind("view t", 0), 0u) << w;
+
   DaisyMvsOptions bad = options;
   bad.min_consistent_pairs = 9;
   EXPECT_THROW(RunDaisyMvs(scene.views, bad), OptionError);
@@ -195,6 +210,90 @@ TEST(DaisyMvs, WritesOutputs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "depth" / "t0_p00.pfm"));
   EXPECT_TRUE(std::filesystem::exists(dir / "depth_preview" / "t1_p05.png"));
   EXPECT_EQ(ReadPlyPointCloud(dir / "fused.ply").size(), result.fused.size());
+
+  // The COLMAP-format maps hold the same values.
+  const cv::Mat depth =
+      ReadColmapMap(dir / "stereo" / "depth_maps" / "t0_p00.png.geometric.bin");
+  ASSERT_EQ(depth.size(), result.depths[0].depth.size());
+  EXPECT_EQ(cv::norm(depth, result.depths[0].depth, cv::NORM_INF), 0.0);
+  const cv::Mat normal = ReadColmapMap(dir / "stereo" / "normal_maps" /
+                                       "t0_p00.png.geometric.bin");
+  ASSERT_EQ(normal.type(), CV_32FC3);
+  EXPECT_EQ(cv::norm(normal, result.depths[0].normal, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "stereo" / "fusion.cfg"));
+}
+
+TEST(DaisyMvs, ColmapMapLayoutIsChannelPlanesRowByRow) {
+  cv::Mat map(2, 3, CV_32FC3);
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c)
+      map.at<cv::Vec3f>(r, c) = cv::Vec3f(r * 3 + c, 10 + r * 3 + c, 20);
+  const auto dir = testing::FreshTempDir("daisy_mvs_colmap_map");
+  WriteColmapMap(dir / "m.bin", map);
+  std::ifstream in(dir / "m.bin", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(bytes.substr(0, 6), "3&2&3&");
+  ASSERT_EQ(bytes.size(), 6 + 18 * sizeof(float));
+  float values[18];
+  std::memcpy(values, bytes.data() + 6, sizeof(values));
+  EXPECT_EQ(values[1], 1.0f);   // plane 0, row 0, column 1
+  EXPECT_EQ(values[3], 3.0f);   // plane 0, row 1, column 0
+  EXPECT_EQ(values[7], 11.0f);  // plane 1, row 0, column 1
+  EXPECT_EQ(values[17], 20.0f);
+  const cv::Mat back = ReadColmapMap(dir / "m.bin");
+  EXPECT_EQ(cv::norm(back, map, cv::NORM_INF), 0.0);
+
+  std::ofstream(dir / "bad.bin") << "3&2&";
+  EXPECT_THROW(ReadColmapMap(dir / "bad.bin"), FormatError);
+}
+
+// `colmap stereo_fusion` reads our maps as a workspace (sparse model and
+// images written here by hand) and fuses points on the sphere.
+TEST(DaisyMvs, ColmapStereoFusionReadsTheMaps) {
+  if (std::system("colmap help > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "colmap is not installed";
+  const SphereScene scene = MakeScene(20);
+  DaisyMvsOptions options;
+  options.stride = 4;
+  options.bounding_sphere_radius = 14;
+  const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
+  const auto dir = testing::FreshTempDir("daisy_mvs_colmap_fusion");
+  WriteDaisyMvsResult(result, scene.views, dir);
+  std::filesystem::create_directories(dir / "sparse");
+  std::ofstream cameras(dir / "sparse" / "cameras.txt");
+  std::ofstream images(dir / "sparse" / "images.txt");
+  std::ofstream(dir / "sparse" / "points3D.txt");
+  const Camera& camera = scene.views[0].camera;
+  cameras << "1 PINHOLE " << camera.width << " " << camera.height << " "
+          << camera.params[0] << " " << camera.params[1] << " "
+          << camera.params[2] << " " << camera.params[3] << "\n";
+  for (size_t i = 0; i < scene.views.size(); ++i) {
+    const MvsView& v = scene.views[i];
+    const Eigen::Quaterniond& q = v.cam_from_world.rotation;
+    const Eigen::Vector3d& t = v.cam_from_world.translation;
+    images << i + 1 << " " << q.w() << " " << q.x() << " " << q.y() << " "
+           << q.z() << " " << t.x() << " " << t.y() << " " << t.z() << " 1 "
+           << v.ImageName() << "\n\n";
+    WriteImage(dir / "images" / v.ImageName(), v.gray);
+  }
+  cameras.close();
+  images.close();
+  const std::string command =
+      "colmap stereo_fusion --workspace_path " + dir.string() +
+      // No sparse points: COLMAP finds no overlapping views, so each pixel
+      // is fused on its own.
+      " --input_type geometric --StereoFusion.min_num_pixels 1 --output_path " +
+      (dir / "colmap_fused.ply").string() + " > " +
+      (dir / "colmap.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0)
+      << "see " << (dir / "colmap.log").string();
+  const PointCloud fused = ReadPlyPointCloud(dir / "colmap_fused.ply");
+  ASSERT_GT(fused.size(), 100u);
+  std::vector<double> radial;
+  for (const auto& p : fused.points)
+    radial.push_back(std::abs(p.cast<double>().norm() - kSphereRadius));
+  std::sort(radial.begin(), radial.end());
+  EXPECT_LT(radial[radial.size() / 2], 0.3);
 }
 
 }  // namespace

@@ -38,6 +38,48 @@ double DepthAt(const Segment& seg, const Eigen::Vector2d& u) {
   return (seg.a[k] - u[k] * seg.a.z()) / (u[k] * seg.b.z() - seg.b[k]);
 }
 
+// Squared distance (units of (1/255)^2) between the reference descriptor and
+// the neighbour's descriptor bilinearly interpolated at continuous image
+// position `px` (pixel centres at +0.5); false when a corner is missing.
+bool InterpolatedDistance(const uint8_t* d_ref, const DenseDaisy& nbr,
+                          const Eigen::Vector2d& px, double* distance) {
+  const double ux = px.x() - 0.5 - nbr.roi.x, uy = px.y() - 0.5 - nbr.roi.y;
+  const int x0 = static_cast<int>(std::floor(ux)),
+            y0 = static_cast<int>(std::floor(uy));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= nbr.roi.width || y0 + 1 >= nbr.roi.height)
+    return false;
+  const double wx = ux - x0, wy = uy - y0;
+  const int size = nbr.descriptor_size;
+  const uint8_t* corner[4];
+  for (int k = 0; k < 4; ++k) {
+    const int x = x0 + (k & 1), y = y0 + (k >> 1);
+    if (nbr.valid.at<uint8_t>(y, x) == 0) return false;
+    corner[k] =
+        nbr.data.data() + (static_cast<size_t>(y) * nbr.roi.width + x) * size;
+  }
+  const float w[4] = {static_cast<float>((1 - wx) * (1 - wy)),
+                      static_cast<float>(wx * (1 - wy)),
+                      static_cast<float>((1 - wx) * wy),
+                      static_cast<float>(wx * wy)};
+  float sum = 0;
+  for (int i = 0; i < size; ++i) {
+    const float v = w[0] * corner[0][i] + w[1] * corner[1][i] +
+                    w[2] * corner[2][i] + w[3] * corner[3][i];
+    const float d = static_cast<float>(d_ref[i]) - v;
+    sum += d * d;
+  }
+  *distance = sum;
+  return true;
+}
+
+// Vertex of the parabola through three equally spaced values, in units of
+// their spacing from the middle one, within [-0.5, 0.5]; 0 when flat.
+double ParabolaOffset(double before, double middle, double after) {
+  const double curvature = before - 2 * middle + after;
+  if (!(curvature > 0)) return 0.0;
+  return std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5);
+}
+
 }  // namespace
 
 PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
@@ -60,13 +102,14 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   const double inv_scale = 1.0 / (255.0 * 255.0);
   const double inv_sigma = 1.0 / options.score_sigma;
   const double log_ratio = std::log(options.ratio_threshold);
-  long pixels = 0, accepted = 0, samples = 0;
+  long pixels = 0, in_range = 0, accepted = 0, samples = 0;
   bool linear = true;
   for (double extra : neighbour.camera.ExtraParams()) linear &= extra == 0.0;
 
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pixels, accepted, samples)
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pixels, in_range, accepted, samples)
   for (int r = 0; r < rows; ++r) {
     std::vector<int> distance(options.max_samples);
+    std::vector<double> fine;
     const uint8_t* mask_row = ref_mask.ptr<uint8_t>(r * stride);
     for (int c = 0; c < cols; ++c) {
       const int x = c * stride, y = r * stride;
@@ -88,6 +131,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
       if (seg.b.z() > 0)
         near_depth = std::max(near_depth, (kMinZ - a.z()) / seg.b.z());
       if (!(far_depth > near_depth)) continue;
+      ++in_range;
       const Eigen::Vector3d p0 = a + near_depth * seg.b,
                             p1 = a + far_depth * seg.b;
       seg.u0 = p0.head<2>() / p0.z();
@@ -146,17 +190,46 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
               : (second - best_distance) * inv_scale * inv_sigma;
       if (!(log_score_ratio > log_ratio)) continue;
 
-      // Parabola through the neighbouring distances.
-      double offset = 0.0;
+      // Sub-sample position s (in samples): a parabola through the
+      // neighbouring distances, then a finer search with interpolated
+      // descriptors around it (nearest-pixel samples are off by up to half a
+      // pixel across the line, which biases the coarse parabola).
+      auto px_at = [&](double s) -> Eigen::Vector2d {
+        return linear ? Eigen::Vector2d(px0 + s * px_step)
+                      : neighbour.camera.ImgFromCam(seg.u0 +
+                                                    (s / (n - 1)) * delta);
+      };
+      double s_best = best;
       if (best > 0 && best + 1 < n && distance[best - 1] != kInvalidDistance &&
           distance[best + 1] != kInvalidDistance) {
-        const double dm = distance[best - 1], d0 = distance[best],
-                     dp = distance[best + 1];
-        const double curvature = dm - 2 * d0 + dp;
-        if (curvature > 0)
-          offset = std::clamp(0.5 * (dm - dp) / curvature, -0.5, 0.5);
+        s_best += ParabolaOffset(distance[best - 1], distance[best],
+                                 distance[best + 1]);
       }
-      const Eigen::Vector2d u = seg.u0 + ((best + offset) / (n - 1)) * delta;
+      const int steps = options.refinement_steps;
+      if (steps > 0) {
+        // Samples at s_best + k h for k in [-steps, steps], h = 1 / steps.
+        const double h = 1.0 / steps;
+        fine.assign(2 * steps + 1, -1.0);
+        int fine_best = -1;
+        for (int k = -steps; k <= steps; ++k) {
+          const double s = s_best + k * h;
+          if (s < 0 || s > n - 1) continue;
+          double d;
+          if (!InterpolatedDistance(d_ref, nbr_desc, px_at(s), &d)) continue;
+          fine[k + steps] = d;
+          if (fine_best < 0 || d < fine[fine_best]) fine_best = k + steps;
+        }
+        if (fine_best >= 0) {
+          double s = s_best + (fine_best - steps) * h;
+          if (fine_best > 0 && fine_best < 2 * steps &&
+              fine[fine_best - 1] >= 0 && fine[fine_best + 1] >= 0) {
+            s += h * ParabolaOffset(fine[fine_best - 1], fine[fine_best],
+                                    fine[fine_best + 1]);
+          }
+          s_best = s;
+        }
+      }
+      const Eigen::Vector2d u = seg.u0 + (s_best / (n - 1)) * delta;
       const double depth = DepthAt(seg, u);
       if (!(depth > 0) || !std::isfinite(depth)) continue;
       result.depth.at<float>(r, c) = static_cast<float>(depth);
@@ -169,6 +242,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   }
   if (stats != nullptr) {
     stats->pixels += pixels;
+    stats->pixels_in_range += in_range;
     stats->accepted += accepted;
     stats->samples += samples;
   }

@@ -21,9 +21,10 @@ struct PairDepth {
 };
 
 struct PairMatchStats {
-  long pixels = 0;    // reference pixels tried
-  long accepted = 0;  // with an unambiguous best depth
-  long samples = 0;   // descriptor comparisons
+  long pixels = 0;           // reference pixels tried
+  long pixels_in_range = 0;  // of which the depth range was not empty
+  long accepted = 0;         // with an unambiguous best depth
+  long samples = 0;          // descriptor comparisons
 };
 
 // `ref_mask` (CV_8UC1, the reference image's size, dilated) selects the

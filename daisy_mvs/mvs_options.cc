@@ -10,6 +10,9 @@ bool DaisyMvsOptions::Check(std::string* error) const {
     return false;
   };
   if (!daisy.Check(error)) return false;
+  if (!(shading_removal_sigma >= 0))
+    return fail(StrCat("shading_removal_sigma = ", shading_removal_sigma,
+                       ". Violated constraint: shading_removal_sigma >= 0"));
   if (num_neighbours < 1)
     return fail(StrCat("num_neighbours = ", num_neighbours,
                        ". Violated constraint: num_neighbours >= 1"));
@@ -27,6 +30,9 @@ bool DaisyMvsOptions::Check(std::string* error) const {
   if (max_samples < 8)
     return fail(StrCat("max_samples = ", max_samples,
                        ". Violated constraint: max_samples >= 8"));
+  if (refinement_steps < 0 || refinement_steps > 64)
+    return fail(StrCat("refinement_steps = ", refinement_steps,
+                       ". Violated constraint: 0 <= refinement_steps <= 64"));
   if (!(score_sigma > 0))
     return fail(StrCat("score_sigma = ", score_sigma,
                        ". Violated constraint: score_sigma > 0"));
@@ -42,6 +48,13 @@ bool DaisyMvsOptions::Check(std::string* error) const {
         "min_consistent_pairs = ", min_consistent_pairs,
         ". Violated constraint: 1 <= min_consistent_pairs <= num_neighbours"));
   }
+  if (cross_view_min_views < 0 || cross_view_min_views > num_neighbours) {
+    return fail(StrCat(
+        "cross_view_min_views = ", cross_view_min_views,
+        ". Violated constraint: 0 <= cross_view_min_views <= num_neighbours"));
+  }
+  if (!(cross_view_ground_px > 0))
+    return fail("cross_view_ground_px: must be > 0");
   if (mask_dilation_px < 0 || allowed_mask_misses < 0)
     return fail("mask_dilation_px/allowed_mask_misses: must be >= 0");
   if (!(descriptor_cache_gb > 0))

@@ -11,6 +11,13 @@ namespace ento3d {
 struct DaisyMvsOptions {
   DaisyOptions daisy;
 
+  // Before the descriptors, each image may be divided by its Gaussian blur
+  // of this sigma (pixels; 0 = off), removing smooth shading that follows a
+  // lamp mounted on the camera. Off: on the synthetic specimen (head lamp)
+  // sigma 8 lowered completeness at 2 ground px from 0.90 to 0.86 for no
+  // accuracy gain.
+  double shading_removal_sigma = 0.0;
+
   // Neighbour views matched against each reference view.
   int num_neighbours = 4;
   // Neighbours must see the scene centre at a triangulation angle in this
@@ -25,6 +32,12 @@ struct DaisyMvsOptions {
   double sample_step_px = 1.0;
   // Most samples on one epipolar segment (bounds the work per pixel).
   int max_samples = 1500;
+
+  // Sub-sample refinement: after a parabola through the best sample and its
+  // neighbours, the distance to bilinearly interpolated neighbour
+  // descriptors is searched at 1/N-sample steps over +-1 sample (0 = only
+  // the parabola).
+  int refinement_steps = 8;
 
   // Score S = exp(-||d_i - d_j||^2 / sigma), descriptors of unit histograms.
   double score_sigma = 4.0;
@@ -41,6 +54,16 @@ struct DaisyMvsOptions {
   // included) agree on it. num_neighbours (4) reproduces the paper's C = 3
   // (the three other pairs all agree).
   int min_consistent_pairs = 2;
+
+  // Cross-view consistency: a depth is kept when the depth maps of at least
+  // this many of the view's neighbours agree with it where its point
+  // projects (0 = off), to this many ground pixels; the agreeing depths are
+  // averaged when cross_view_average is set.
+  // Off by default: at 1 ground pixel it removed a third of the depths of
+  // the synthetic specimen for a 0.2 px gain in median accuracy.
+  int cross_view_min_views = 0;
+  double cross_view_ground_px = 1.0;
+  bool cross_view_average = true;
 
   // Masks are dilated by this many pixels before matching and filtering, so
   // that thin parts at a mask's edge survive.

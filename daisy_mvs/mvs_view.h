@@ -15,13 +15,19 @@ namespace ento3d {
 struct MvsView {
   image_t image_id = kInvalidImageId;
   std::string name;  // file stem for outputs ("t0_p00")
-  Camera camera;     // distortion-free models match fastest
+  // The image's file name as in a COLMAP model ("t0_p00.png"), naming the
+  // COLMAP-format maps; empty = name + ".png".
+  std::string image_name;
+  Camera camera;  // distortion-free models match fastest
   Rigid3 cam_from_world;
   cv::Mat gray;   // CV_8UC1
   cv::Mat color;  // CV_8UC3 (BGR) for point colours, or empty
   cv::Mat mask;   // CV_8UC1 (non-zero = specimen), or empty = all
 
   Eigen::Vector3d Centre() const { return cam_from_world.Centre(); }
+  std::string ImageName() const {
+    return image_name.empty() ? name + ".png" : image_name;
+  }
 };
 
 // The scene's bounding sphere: the depth range of every ray.
