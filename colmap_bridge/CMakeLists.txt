@@ -4,6 +4,7 @@ find_package(ZLIB REQUIRED)
 
 add_library(ento3d_colmap_bridge
   colmap_project.cc
+  colmap_refinement.cc
   colmap_runner.cc
   database.cc
   database_schema.cc
@@ -16,11 +17,13 @@ add_library(ento3d_colmap_bridge
   npz.cc
   projection_matrix.cc
   reconstruction_ply.cc
+  refine_summary.cc
+  rig_pairs.cc
   sqlite_util.cc
 )
 target_link_libraries(ento3d_colmap_bridge
   PUBLIC ento3d_core
-  PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
 ento3d_add_test(colmap_bridge database SOURCES database_test.cc
                 LIBS ento3d_colmap_bridge SQLite::SQLite3)
@@ -32,3 +35,7 @@ ento3d_add_test(colmap_bridge converters SOURCES converters_test.cc
                 LIBS ento3d_colmap_bridge ZLIB::ZLIB)
 ento3d_add_test(colmap_bridge colmap_project SOURCES colmap_project_test.cc
                 LIBS ento3d_colmap_bridge)
+ento3d_add_test(colmap_bridge rig_pairs SOURCES rig_pairs_test.cc
+                LIBS ento3d_colmap_bridge)
+ento3d_add_test(colmap_bridge colmap_refinement SOURCES colmap_refinement_test.cc
+                LIBS ento3d_colmap_bridge nlohmann_json::nlohmann_json)

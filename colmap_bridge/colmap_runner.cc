@@ -1,62 +1,17 @@
 #include "colmap_bridge/colmap_runner.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
-#include <chrono>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/logging.h"
-
-extern char** environ;
+#include "core/subprocess.h"
 
 namespace fs = std::filesystem;
 
 namespace ento3d {
-namespace {
-
-bool IsExecutableFile(const fs::path& path) {
-  std::error_code ec;
-  return fs::is_regular_file(path, ec) && access(path.c_str(), X_OK) == 0;
-}
-
-// The inherited environment with QT_QPA_PLATFORM forced to offscreen and
-// the extra entries added (later entries replace earlier ones by name).
-std::vector<std::string> ChildEnvironment(
-    const std::vector<std::string>& extra) {
-  std::vector<std::string> entries;
-  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
-    entries.emplace_back(*e);
-  }
-  std::vector<std::string> overrides = {"QT_QPA_PLATFORM=offscreen"};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  for (const std::string& entry : overrides) {
-    const std::string name = entry.substr(0, entry.find('=') + 1);
-    for (auto it = entries.begin(); it != entries.end();) {
-      it = it->compare(0, name.size(), name) == 0 ? entries.erase(it) : it + 1;
-    }
-    entries.push_back(entry);
-  }
-  return entries;
-}
-
-std::vector<char*> CStrings(std::vector<std::string>& strings) {
-  std::vector<char*> pointers;
-  for (std::string& s : strings) pointers.push_back(s.data());
-  pointers.push_back(nullptr);
-  return pointers;
-}
-
-}  // namespace
 
 bool ColmapRunnerOptions::Check(std::string* error) const {
   if (executable.empty()) {
@@ -76,23 +31,6 @@ bool ColmapRunnerOptions::Check(std::string* error) const {
     return false;
   }
   return true;
-}
-
-std::optional<fs::path> FindExecutable(const std::string& executable) {
-  if (executable.empty()) return std::nullopt;
-  if (executable.find('/') != std::string::npos) {
-    if (IsExecutableFile(executable)) return fs::absolute(executable);
-    return std::nullopt;
-  }
-  const char* path_env = std::getenv("PATH");
-  std::stringstream dirs(path_env != nullptr ? path_env : "/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) dir = ".";
-    const fs::path candidate = fs::path(dir) / executable;
-    if (IsExecutableFile(candidate)) return fs::absolute(candidate);
-  }
-  return std::nullopt;
 }
 
 ColmapRunner::ColmapRunner(ColmapRunnerOptions options)
@@ -117,13 +55,8 @@ ColmapRunSummary ColmapRunner::Run(const std::string& step,
   if (log_path.has_parent_path())
     fs::create_directories(log_path.parent_path(), ec);
 
-  std::vector<std::string> argv_strings = {executable_.string(), step};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<std::string> env_strings =
-      ChildEnvironment(options_.extra_environment);
-  std::vector<char*> argv = CStrings(argv_strings);
-  std::vector<char*> envp = CStrings(env_strings);
-
+  std::vector<std::string> argv = {executable_.string(), step};
+  argv.insert(argv.end(), args.begin(), args.end());
   {
     // The command line heads the log so that a failure can be rerun by hand.
     std::ofstream log(log_path, std::ios::app);
@@ -131,41 +64,21 @@ ColmapRunSummary ColmapRunner::Run(const std::string& step,
                        ": cannot open the colmap log for writing (",
                        std::strerror(errno), ")");
     log << "$";
-    for (const std::string& a : argv_strings) log << " " << a;
+    for (const std::string& a : argv) log << " " << a;
     log << "\n";
   }
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null",
-                                   O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-
+  SubprocessOptions options;
+  options.log_path = log_path;
+  options.environment = {"QT_QPA_PLATFORM=offscreen"};
+  options.environment.insert(options.environment.end(),
+                             options_.extra_environment.begin(),
+                             options_.extra_environment.end());
   LogDebug("running ", executable_.string(), " ", step, " (log ",
            log_path.string(), ")");
-  const auto start = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, executable_.c_str(), &actions, nullptr,
-                             argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  Require<FileError>(rc == 0, "cannot start ", executable_.string(), " ", step,
-                     " (", std::strerror(rc), ")");
-
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    Require<Error>(errno == EINTR, "waiting for colmap ", step, " failed (",
-                   std::strerror(errno), ")");
-  }
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  if (WIFEXITED(status)) {
-    summary.exit_code = WEXITSTATUS(status);
-  } else if (WIFSIGNALED(status)) {
-    summary.signal = WTERMSIG(status);
-  }
+  const SubprocessResult result = RunSubprocess(argv, options);
+  summary.exit_code = result.exit_code;
+  summary.signal = result.signal;
+  summary.seconds = result.seconds;
   return summary;
 }
 

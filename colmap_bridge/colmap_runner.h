@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/subprocess.h"  // FindExecutable
+
 namespace ento3d {
 
 struct ColmapRunnerOptions {
@@ -33,11 +35,6 @@ struct ColmapRunSummary {
   std::filesystem::path log_path;
   bool ok() const { return exit_code == 0; }
 };
-
-// The absolute path of `executable` when it is an executable file or found
-// on PATH; nullopt otherwise.
-std::optional<std::filesystem::path> FindExecutable(
-    const std::string& executable);
 
 class ColmapRunner {
  public:

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <ceres/ceres.h>
@@ -107,6 +108,18 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   }
   Require(!view_of.empty(),
           "rig adjustment: no image with observations is a rig view");
+  // At a single tilt the pan axis's tilt and the camera's mounting rotation
+  // compose into one fixed rotation: estimating both is degenerate.
+  std::set<double> tilts;
+  for (const auto& [id, view] : view_of) tilts.insert(view->tilt_deg);
+  Require<OptionError>(
+      tilts.size() > 1 ||
+          !(options.refine_pan_axis_tilt && options.refine_camera_rotation),
+      "rig adjustment: all ", view_of.size(), " adjusted views are at tilt ",
+      *tilts.begin(),
+      " deg, where the pan axis's tilt and the camera's mounting rotation "
+      "are one and the same rotation; add views at a second tilt, hold one "
+      "of the two, or use --refiner prior");
 
   Camera& camera =
       reconstruction->camera(reconstruction->cameras().begin()->first);
@@ -269,6 +282,46 @@ std::string RigBundleAdjustmentSummary::GeometryYamlFragment() const {
   const size_t begin = yaml.find("geometry:");
   const size_t end = yaml.find("acquisition:");
   return yaml.substr(begin, end - begin);
+}
+
+std::string RigBundleAdjustmentSummary::RigYamlFragment(
+    const RigConfig& base) const {
+  RigConfig config = base;
+  config.geometry = geometry;
+  Camera camera;
+  camera.model_id = CameraModelIdFromName(base.camera.model);
+  camera.width = base.camera.width;
+  camera.height = base.camera.height;
+  camera.params = camera_params;
+  std::string error;
+  if (camera.Check(&error)) {
+    config.camera.focal_length_mm =
+        camera.MeanFocalLength() * base.camera.pixel_size_mm;
+    config.camera.principal_point_offset_px =
+        Eigen::Vector2d(camera.PrincipalPointX() - 0.5 * camera.width,
+                        camera.PrincipalPointY() - 0.5 * camera.height);
+    config.camera.distortion = camera.ExtraParams();
+  }
+  std::ostringstream out;
+  out.precision(6);
+  out << "# estimated by ento3d refine --refiner rig; one standard "
+         "deviation:\n";
+  const auto values = PackRigGeometry(geometry);
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    if (!geometry_refined[i]) continue;
+    out << "#   " << RigGeometryParamName(i) << " = " << values[i];
+    if (covariance_ok) out << " +- " << geometry_stddev[i];
+    out << "\n";
+  }
+  if (covariance_ok && !camera_stddev.empty() && camera_stddev[0] > 0) {
+    out << "#   focal length (px) = " << camera_params[0] << " +- "
+        << camera_stddev[0] << "\n";
+  }
+  const std::string yaml = RigConfigToYaml(config);
+  const size_t begin = yaml.find("camera:");
+  const size_t end = yaml.find("acquisition:");
+  out << yaml.substr(begin, end - begin);
+  return out.str();
 }
 
 }  // namespace ento3d

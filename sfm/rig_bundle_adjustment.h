@@ -67,6 +67,11 @@ struct RigBundleAdjustmentSummary {
   std::string FullReport() const;
   // The estimated geometry as a rig.yaml "geometry:" fragment to paste.
   std::string GeometryYamlFragment() const;
+  // rig.yaml's "camera:" and "geometry:" sections with the estimates put
+  // into `base` (the rig that was adjusted), headed by comment lines with
+  // each estimated parameter's standard deviation: paste it into rig.yaml
+  // to recalibrate the rig for the next specimen.
+  std::string RigYamlFragment(const RigConfig& base) const;
 };
 
 // Adjusts `reconstruction` in place: points, the shared camera (all images

@@ -147,5 +147,42 @@ TEST(RigBundleAdjustment,
                Error);
 }
 
+TEST(RigBundleAdjustment, RefusesASingleTiltAndWritesAPasteableFragment) {
+  const RigModel nominal(testing::SmallRig());
+  const RigModel truth(testing::PerturbedRig(testing::SmallRig()));
+  Reconstruction observed = testing::MakeObservedScene(truth, 400, 0.3, 7);
+  Reconstruction estimate = StartFromNominal(observed, nominal, 8);
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &estimate);
+  // The fragment parses as rig.yaml and carries the estimated focal length
+  // (in mm) and geometry, with the standard deviations as comments.
+  const std::string fragment = summary.RigYamlFragment(nominal.config());
+  EXPECT_NE(fragment.find("+-"), std::string::npos) << fragment;
+  const RigConfig pasted = ParseRigConfig(fragment, "rig_refined.yaml");
+  EXPECT_NEAR(pasted.camera.focal_length_mm,
+              summary.camera_params[0] * nominal.config().camera.pixel_size_mm,
+              1e-6);
+  EXPECT_NE(pasted.camera.focal_length_mm,
+            nominal.config().camera.focal_length_mm);
+  EXPECT_NEAR(pasted.geometry.pan_axis_offset_mm.x(),
+              summary.geometry.pan_axis_offset_mm.x(), 1e-6);
+
+  // A rig that shoots one tilt only: degenerate, refused with the reason.
+  RigConfig flat = testing::SmallRig();
+  flat.acquisition.tilts_deg = {20.0};
+  const RigModel flat_rig(flat);
+  Reconstruction one_tilt = testing::MakeObservedScene(flat_rig, 300, 0.3, 9);
+  ASSERT_GT(one_tilt.points3D().size(), 0u);
+  try {
+    RigBundleAdjust(flat_rig, RigBundleAdjustmentOptions{}, &one_tilt);
+    FAIL() << "a single tilt was accepted";
+  } catch (const OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("at tilt"), std::string::npos);
+  }
+  RigBundleAdjustmentOptions hold;
+  hold.refine_pan_axis_tilt = false;
+  EXPECT_NO_THROW(RigBundleAdjust(flat_rig, hold, &one_tilt));
+}
+
 }  // namespace
 }  // namespace ento3d

@@ -1,0 +1,281 @@
+// Pose refinement from the rig's nominal priors on a synthetic specimen
+// rendered with a perturbed rig (or on a folder given with --folder), all
+// variants from the same features and matches:
+//   priors      the nominal rig poses
+//   colmap-1    colmap run naively: one point_triangulator + bundle_adjuster
+//   colmap-3    three rounds (40 px first triangulation) + bundle_adjuster
+//   mapper      colmap mapper from scratch, aligned onto the prior centres
+//   rig         three rounds with sfm's rig-model adjustment
+//   prior       three rounds with sfm's pose-prior adjustment
+// Pose errors are scored against truth/poses.json after a similarity
+// alignment (the refinement's gauge: scale and the rotation about the pan
+// axis). Also prints the recovered rig parameters against the truth with
+// their standard deviations, the median time of each variant, the peak
+// memory and the core count.
+//   refine_bench [--width W] [--views TxP] [--folder DIR] [--runs R]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "colmap_bridge/colmap_refinement.h"
+#include "core/error.h"
+#include "core/rig_config_io.h"
+#include "sfm/prior_bundle_adjustment.h"
+#include "sfm/rig_bundle_adjustment.h"
+#include "synth/pose_metrics.h"
+#include "synth/specimen_folder.h"
+#include "synth/truth_io.h"
+
+namespace fs = std::filesystem;
+using namespace ento3d;
+
+namespace {
+
+struct Row {
+  std::string name;
+  double rotation_mean = 0, rotation_max = 0, centre_mean = 0, centre_max = 0;
+  double reprojection_px = 0;
+  size_t points = 0;
+  size_t registered = 0;
+  std::vector<double> seconds;        // whole variant, per run
+  std::vector<double> solve_seconds;  // our adjustments: Ceres only
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void Score(const Reconstruction& estimate, const Reconstruction& truth,
+           Row* row) {
+  PoseMetricsOptions options;
+  options.align = true;
+  const PoseMetrics m = EvaluatePoses(estimate, truth, {}, options);
+  row->rotation_mean = m.rotation_deg.mean;
+  row->rotation_max = m.rotation_deg.max;
+  row->centre_mean = m.centre_mm.mean;
+  row->centre_max = m.centre_mm.max;
+  row->registered = m.images.size();
+}
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+long PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  return std::max(usage.ru_maxrss, children.ru_maxrss) / 1024;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int width = 640, tilts = 3, pans = 20, runs = 1;
+  std::string folder_arg;
+  bool skip_mapper = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--width") {
+      width = std::stoi(next());
+    } else if (a == "--views") {
+      const std::string v = next();
+      if (std::sscanf(v.c_str(), "%dx%d", &tilts, &pans) != 2) {
+        std::fprintf(stderr, "--views %s: use TxP, e.g. 3x20\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--folder") {
+      folder_arg = next();
+    } else if (a == "--runs") {
+      runs = std::max(1, std::stoi(next()));
+    } else if (a == "--skip-mapper") {
+      skip_mapper = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: refine_bench [--width W (640; height 3/4 of it)] "
+                   "[--views TxP (3x20)] [--folder DIR (a rendered synth "
+                   "folder)] [--runs R] [--skip-mapper]\n");
+      return 2;
+    }
+  }
+  try {
+    fs::path folder = folder_arg;
+    if (folder.empty()) {
+      folder = fs::temp_directory_path() /
+               ("ento3d_refine_bench_" + std::to_string(width));
+      SynthOptions synth;
+      synth.rig.width = width;
+      synth.rig.height = width * 3 / 4;
+      synth.rig.tilt_count = tilts;
+      synth.rig.pan_count = pans;
+      synth.rig.slices = 1;
+      synth.perturb = 1.0;
+      synth.with_masks = true;
+      synth.force = true;
+      std::fprintf(stderr, "rendering %s\n", folder.string().c_str());
+      WriteSyntheticSpecimen(synth, folder);
+    }
+    const RigConfig nominal = LoadRigConfig(folder / "rig.yaml");
+    const RigConfig true_rig = LoadRigConfig(folder / "truth/rig_true.yaml");
+    const Reconstruction truth = ReadPosesJson(folder / "truth/poses.json");
+    std::vector<Row> rows;
+
+    Row priors{"priors"};
+    Score(RigModel(nominal).MakeReconstruction(0), truth, &priors);
+    rows.push_back(priors);
+
+    ColmapRefineOptions base;
+    base.reuse_matches = true;  // from an earlier `ento3d refine` run
+    ColmapRefineSummary matching;
+    auto start = std::chrono::steady_clock::now();
+    PrepareColmapMatches(folder, base, &matching);
+    const double matching_seconds = Seconds(start);
+    base.reuse_matches = true;
+
+    RigBundleAdjustmentSummary rig_summary;
+    auto variant = [&](const std::string& name, ColmapRefineOptions options,
+                       const std::string& adjust) {
+      Row row{name};
+      for (int run = 0; run < runs; ++run) {
+        double solve = 0;
+        ReconstructionAdjuster adjuster;
+        auto current = std::make_shared<RigConfig>(nominal);
+        if (adjust == "rig") {
+          adjuster = [&, current](int, Reconstruction* r) {
+            rig_summary = RigBundleAdjust(RigModel(*current),
+                                          RigBundleAdjustmentOptions{}, r);
+            current->geometry = rig_summary.geometry;
+            solve += rig_summary.report.solve_seconds;
+            return rig_summary.FullReport();
+          };
+        } else if (adjust == "prior") {
+          adjuster = [&](int, Reconstruction* r) {
+            std::map<image_t, Rigid3> priors_map;
+            for (const auto& [id, image] :
+                 RigModel(nominal).MakeReconstruction(0).images())
+              priors_map[id] = image.cam_from_world;
+            PriorBundleAdjustmentOptions o;
+            o.rotation_sigma_deg = nominal.uncertainty.rotation_deg;
+            o.position_sigma_mm = nominal.uncertainty.position_mm;
+            const auto s = PriorBundleAdjust(priors_map, o, r);
+            solve += s.report.solve_seconds;
+            return s.FullReport();
+          };
+        }
+        options.refiner_name = name;
+        const auto t0 = std::chrono::steady_clock::now();
+        const ColmapRefineSummary s =
+            RefineWithColmap(folder, options, adjuster);
+        row.seconds.push_back(Seconds(t0));
+        row.solve_seconds.push_back(solve);
+        row.reprojection_px = s.reprojection_after_px;
+        row.points = s.final_points;
+      }
+      Score(ReadModel(folder / "sparse"), truth, &row);
+      rows.push_back(row);
+    };
+    ColmapRefineOptions naive = base;
+    naive.rounds = 1;
+    naive.first_round_max_error_px = 0;
+    variant("colmap-1", naive, "");
+    variant("colmap-3", base, "");
+    if (!skip_mapper) {
+      Row row{"mapper"};
+      try {
+        ColmapRefineSummary s;
+        const auto t0 = std::chrono::steady_clock::now();
+        const Reconstruction mapped = MapWithoutPriors(folder, base, &s);
+        row.seconds.push_back(Seconds(t0));
+        row.reprojection_px = s.reprojection_after_px;
+        row.points = s.final_points;
+        Score(mapped, truth, &row);
+      } catch (const Error& e) {
+        std::fprintf(stderr, "mapper failed: %s\n", e.what());
+      }
+      rows.push_back(row);
+    }
+    variant("prior", base, "prior");
+    variant("rig", base, "rig");  // last: FOLDER/sparse keeps its result
+
+    std::printf(
+        "refine_bench: %s, %zu views at %dx%d, %u cores; features + "
+        "matching %.1f s (%zu of %zu pairs verified, median %ld inliers per "
+        "view)\n",
+        folder.string().c_str(), truth.images().size(), nominal.camera.width,
+        nominal.camera.height, std::thread::hardware_concurrency(),
+        matching_seconds, matching.verified_pairs, matching.listed_pairs,
+        matching.median_view_inliers);
+    std::printf(
+        "| variant | views | rot mean (deg) | rot max | centre mean (mm) | "
+        "centre max | reproj (px) | points | time (s) | solve (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const Row& r : rows) {
+      std::printf(
+          "| %s | %zu | %.4f | %.4f | %.4f | %.4f | %.3f | %zu | %.1f | "
+          "%.2f |\n",
+          r.name.c_str(), r.registered, r.rotation_mean, r.rotation_max,
+          r.centre_mean, r.centre_max, r.reprojection_px, r.points,
+          Median(r.seconds), Median(r.solve_seconds));
+    }
+    std::printf(
+        "\nrig parameters (rig refiner; pan zero offset, pan axis offset z "
+        "and distance are gauge and held; tilt zero offset and camera "
+        "offset are absorbed by equivalent parameters):\n"
+        "| parameter | nominal | true | estimated | std dev | |est-true|/std "
+        "|\n|---|---|---|---|---|---|\n");
+    const auto nominal_p = PackRigGeometry(nominal.geometry);
+    const auto true_p = PackRigGeometry(true_rig.geometry);
+    const auto est_p = PackRigGeometry(rig_summary.geometry);
+    for (int i = 0; i < kNumRigGeometryParams; ++i) {
+      if (nominal_p[i] == true_p[i] && !rig_summary.geometry_refined[i])
+        continue;
+      const double sd = rig_summary.geometry_stddev[i];
+      std::printf(
+          "| %s%s | %.5g | %.5g | %.5g | %.2g | %s |\n",
+          RigGeometryParamName(i),
+          rig_summary.geometry_refined[i] ? "" : " (held)", nominal_p[i],
+          true_p[i], est_p[i], sd,
+          sd > 0 ? std::to_string(std::abs(est_p[i] - true_p[i]) / sd).c_str()
+                 : "-");
+    }
+    const double true_f = ReadPosesJson(folder / "truth/poses.json")
+                              .cameras()
+                              .begin()
+                              ->second.params[0];
+    std::printf(
+        "| focal (px) | %.5g | %.5g | %.5g | %.2g | %.2f |\n",
+        RigModel(nominal).MakeCamera().params[0], true_f,
+        rig_summary.camera_params[0],
+        rig_summary.camera_stddev.empty() ? 0.0 : rig_summary.camera_stddev[0],
+        rig_summary.camera_stddev.empty() || rig_summary.camera_stddev[0] <= 0
+            ? 0.0
+            : std::abs(rig_summary.camera_params[0] - true_f) /
+                  rig_summary.camera_stddev[0]);
+    std::printf("\npeak memory %ld MB (this process or one colmap step)\n",
+                PeakRssMb());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "refine_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

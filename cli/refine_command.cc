@@ -1,0 +1,153 @@
+// ento3d refine FOLDER: the rig poses refined against the images. COLMAP
+// extracts and matches features and triangulates from the poses
+// (colmap_bridge); the adjustment is colmap's bundle_adjuster (--refiner
+// colmap) or sfm's rig-model or pose-prior adjustment (--refiner rig|prior)
+// on the tracks colmap triangulated. This file only wires the two.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "colmap_bridge/colmap_refinement.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/rig_config_io.h"
+#include "sfm/prior_bundle_adjustment.h"
+#include "sfm/rig_bundle_adjustment.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d::cli {
+namespace {
+
+struct RefineCommandOptions {
+  std::string folder;              // the specimen folder
+  std::string refiner = "colmap";  // colmap | rig | prior
+  bool text = false;               // FOLDER/sparse as a text model
+  bool fix_focal = false;          // hold the focal length
+  ColmapRefineOptions colmap;
+  RigBundleAdjustmentOptions rig;
+  PriorBundleAdjustmentOptions prior;
+};
+
+// The rig-model adjustment as a round of the colmap pipeline; each round
+// starts from the previous round's estimate.
+ReconstructionAdjuster RigAdjuster(const RigConfig& nominal,
+                                   const RigBundleAdjustmentOptions& options,
+                                   RigBundleAdjustmentSummary* last) {
+  auto current = std::make_shared<RigConfig>(nominal);
+  return [=](int, Reconstruction* reconstruction) {
+    *last = RigBundleAdjust(RigModel(*current), options, reconstruction);
+    current->geometry = last->geometry;
+    last->initial_geometry = nominal.geometry;
+    return last->FullReport();
+  };
+}
+
+ReconstructionAdjuster PriorAdjuster(const fs::path& prior_model,
+                                     const PriorBundleAdjustmentOptions& o) {
+  return [=](int, Reconstruction* reconstruction) {
+    std::map<image_t, Rigid3> priors;
+    for (const auto& [id, image] : ReadModel(prior_model).images())
+      priors[id] = image.cam_from_world;
+    return PriorBundleAdjust(priors, o, reconstruction).FullReport();
+  };
+}
+
+void RunRefine(RefineCommandOptions options) {
+  const fs::path folder(options.folder);
+  const RigConfig rig = LoadRigConfig(folder / "rig.yaml");
+  ColmapRefineOptions colmap = options.colmap;
+  colmap.refiner_name = options.refiner;
+  if (options.text) colmap.output_format = ModelFormat::kText;
+  colmap.refine_focal_length = !options.fix_focal;
+  options.rig.refine_focal_length = !options.fix_focal;
+  options.prior.refine_focal_length = !options.fix_focal;
+  options.prior.rotation_sigma_deg = rig.uncertainty.rotation_deg;
+  options.prior.position_sigma_mm = rig.uncertainty.position_mm;
+
+  ReconstructionAdjuster adjuster;
+  RigBundleAdjustmentSummary rig_summary;
+  if (options.refiner == "rig") {
+    adjuster = RigAdjuster(rig, options.rig, &rig_summary);
+  } else if (options.refiner == "prior") {
+    adjuster = PriorAdjuster(folder / "colmap" / "sparse" / "0", options.prior);
+  }
+  const ColmapRefineSummary summary =
+      RefineWithColmap(folder, colmap, adjuster);
+  std::printf("%s", summary.Report().c_str());
+  if (!summary.adjuster_reports.empty()) {
+    std::printf("%s", summary.adjuster_reports.back().c_str());
+  }
+  if (options.refiner == "rig") {
+    const fs::path fragment = summary.output / "rig_refined.yaml";
+    WriteFileAtomically(fragment, rig_summary.RigYamlFragment(rig));
+    std::printf("wrote %s (paste into rig.yaml to recalibrate the rig)\n",
+                fragment.string().c_str());
+  }
+  std::printf("wrote %s (%s model) and %s\n", summary.output.string().c_str(),
+              ModelFormatName(colmap.output_format).c_str(),
+              (summary.output / "refine_summary.json").string().c_str());
+}
+
+}  // namespace
+
+void AddRefineCommand(CLI::App& app) {
+  auto options = std::make_shared<RefineCommandOptions>();
+  ColmapRefineOptions& c = options->colmap;
+  CLI::App* cmd = app.add_subcommand(
+      "refine",
+      "Refine the rig poses against the images: COLMAP features, "
+      "rig-neighbour matching, triangulation from the priors, bundle "
+      "adjustment (colmap's, or the rig-model / pose-prior one) -> sparse/");
+  cmd->add_option("folder", options->folder,
+                  "Specimen folder with rig.yaml, images/ and masks/")
+      ->required();
+  cmd->add_option("--refiner", options->refiner,
+                  "colmap: colmap's bundle_adjuster; rig: estimate the rig's "
+                  "parameters; prior: free poses held near the rig poses")
+      ->check(CLI::IsMember({"colmap", "rig", "prior"}))
+      ->capture_default_str();
+  cmd->add_option("--rounds", c.rounds,
+                  "Rounds of triangulation + adjustment (1: colmap naively)")
+      ->capture_default_str();
+  cmd->add_option("--first-round-max-error", c.first_round_max_error_px,
+                  "Reprojection threshold of the first triangulation, px "
+                  "(0: colmap's defaults)")
+      ->capture_default_str();
+  cmd->add_flag("--exhaustive", c.pairs.exhaustive,
+                "Match every pair instead of the rig's neighbours");
+  cmd->add_option("--pan-neighbours", c.pairs.pan_neighbours,
+                  "Pan neighbours matched on each side")
+      ->capture_default_str();
+  cmd->add_option("--tilt-neighbours", c.pairs.tilt_neighbours,
+                  "Tilt rows matched above and below")
+      ->capture_default_str();
+  cmd->add_option("--peak-threshold", c.features.peak_threshold,
+                  "SIFT peak threshold (colmap's default 0.0067)")
+      ->capture_default_str();
+  cmd->add_option("--max-features", c.features.max_num_features,
+                  "Most SIFT features per image")
+      ->capture_default_str();
+  cmd->add_flag("!--rotated-features", c.features.upright,
+                "Orientation-invariant SIFT instead of upright features");
+  cmd->add_flag("--guided", c.features.guided_matching,
+                "Epipolar-guided matching");
+  cmd->add_flag("--reuse-matches", c.reuse_matches,
+                "Keep the features and matches already in FOLDER/colmap");
+  cmd->add_flag("--fix-focal", options->fix_focal,
+                "Hold the focal length at rig.yaml's");
+  cmd->add_option("--threads", c.features.num_threads,
+                  "Threads for colmap (-1: all)")
+      ->capture_default_str();
+  cmd->add_option("--colmap", c.runner.executable,
+                  "The colmap executable (a path or a name on PATH)")
+      ->capture_default_str();
+  cmd->add_flag("--text", options->text,
+                "Write sparse/ as a text model (default: binary)");
+  cmd->callback([options] { RunRefine(*options); });
+}
+
+}  // namespace ento3d::cli

@@ -1,0 +1,110 @@
+// `ento3d refine` end to end on a small perturbed synthetic specimen (2 x 20
+// views at 640x480: smaller frames give too few SIFT matches), with the
+// real colmap: the refined poses must be closer to the truth than the rig's
+// nominal priors, for colmap's bundle_adjuster and for the rig-model
+// adjustment, and bad input must be refused with a clear message.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "colmap_bridge/colmap_runner.h"
+#include "colmap_bridge/model_io.h"
+#include "core/atomic_file.h"
+#include "core/rig_config_io.h"
+#include "core/test_util.h"
+#include "synth/pose_metrics.h"
+#include "synth/truth_io.h"
+#include "tests/cli_runner.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d {
+namespace {
+
+using testing::RunEnto3d;
+
+PoseMetrics Score(const Reconstruction& estimate, const fs::path& folder) {
+  PoseMetricsOptions options;
+  options.align = true;  // gauge: scale and the rotation about the pan axis
+  return EvaluatePoses(estimate, ReadPosesJson(folder / "truth/poses.json"), {},
+                       options);
+}
+
+class RefineEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!FindExecutable("colmap").has_value()) return;
+    folder_ = new fs::path(testing::FreshTempDir("refine_e2e") / "specimen");
+    const testing::CliResult synth =
+        RunEnto3d({"synth", "--out", folder_->string(), "--views", "2x20",
+                   "--width", "640", "--height", "480", "--slices", "1",
+                   "--perturb", "1", "--with-masks", "--seed", "3"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  }
+  static void TearDownTestSuite() {
+    delete folder_;
+    folder_ = nullptr;
+  }
+  void SetUp() override {
+    if (!FindExecutable("colmap").has_value())
+      GTEST_SKIP() << "colmap is not on PATH (apt install colmap); the "
+                      "refinement runs the real executable";
+  }
+  static fs::path* folder_;
+};
+fs::path* RefineEndToEnd::folder_ = nullptr;
+
+TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
+  const fs::path& folder = *folder_;
+  const PoseMetrics priors =
+      Score(RigModel(LoadRigConfig(folder / "rig.yaml")).MakeReconstruction(0),
+            folder);
+  const testing::CliResult rig =
+      RunEnto3d({"refine", folder.string(), "--refiner", "rig"});
+  ASSERT_EQ(rig.exit_code, 0) << rig.err;
+  EXPECT_NE(rig.out.find("pan_axis_tilt_deg"), std::string::npos) << rig.out;
+  const PoseMetrics refined = Score(ReadModel(folder / "sparse"), folder);
+  EXPECT_LT(refined.rotation_deg.mean, 0.5 * priors.rotation_deg.mean)
+      << rig.out;
+  EXPECT_LT(refined.centre_mm.mean, 0.5 * priors.centre_mm.mean) << rig.out;
+  EXPECT_TRUE(fs::exists(folder / "sparse" / "refine_summary.json"));
+  const RigConfig pasted =
+      ParseRigConfig(ReadFileToString(folder / "sparse" / "rig_refined.yaml"),
+                     "rig_refined.yaml");
+  EXPECT_NE(pasted.geometry.camera_rotation_deg.norm(), 0.0);
+
+  // colmap's own adjustment from the same matches. On so few tracks it can
+  // drift far from the priors (nothing holds a view near its prior); then
+  // the summary must flag the views that moved, never pass them silently.
+  const testing::CliResult colmap = RunEnto3d(
+      {"refine", folder.string(), "--refiner", "colmap", "--reuse-matches"});
+  ASSERT_EQ(colmap.exit_code, 0) << colmap.err;
+  const PoseMetrics by_colmap = Score(ReadModel(folder / "sparse"), folder);
+  if (by_colmap.rotation_deg.mean >= priors.rotation_deg.mean) {
+    EXPECT_NE(colmap.out.find("suspicious views"), std::string::npos)
+        << colmap.out;
+  }
+  EXPECT_GT(by_colmap.rotation_deg.mean, refined.rotation_deg.mean)
+      << "the rig refiner should beat colmap's bundle_adjuster here";
+  EXPECT_FALSE(fs::exists(folder / "sparse" / "rig_refined.yaml"));
+}
+
+TEST_F(RefineEndToEnd, BadInputIsRefusedWithAClearMessage) {
+  const fs::path bad = testing::FreshTempDir("refine_e2e_bad");
+  // No images at all.
+  SaveRigConfig(RigConfig{}, bad / "rig.yaml");
+  testing::CliResult result = RunEnto3d({"refine", bad.string()});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("images"), std::string::npos) << result.err;
+  // A missing colmap is named, with the fix.
+  result = RunEnto3d(
+      {"refine", folder_->string(), "--colmap", "/nonexistent/colmap"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("apt install colmap"), std::string::npos)
+      << result.err;
+  result = RunEnto3d({"refine", folder_->string(), "--refiner", "magic"});
+  EXPECT_NE(result.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace ento3d
