@@ -5,9 +5,11 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/rig_config_io.h"
 #include "core/rig_model.h"
+#include "rigctl/hardware_config.h"
 
 namespace fs = std::filesystem;
 
@@ -33,7 +35,9 @@ void RunRigCommand(const RigCommandOptions& options) {
     std::error_code ec;
     Require<FileError>(!fs::exists(out, ec), out.string(),
                        ": already exists; not overwriting it");
-    SaveRigConfig(RigConfig{}, out);
+    // The hardware section (rigctl's) documents the rig's ports and axes.
+    WriteFileAtomically(out, RigConfigToYaml(RigConfig{}) +
+                                 HardwareConfigToYaml(HardwareConfig{}));
     std::printf("wrote %s\n", out.string().c_str());
     return;
   }
