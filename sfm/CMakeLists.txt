@@ -5,10 +5,24 @@ add_library(ento3d_sfm
   prior_bundle_adjustment.cc
   rig_bundle_adjustment.cc
   solver_setup.cc
+  feature_detection.cc
+  feature_matching.cc
+  feature_tracks.cc
+  hessian_detector.cc
+  image_queue_sfm.cc
+  key_images.cc
+  pair_selection.cc
+  sequence_sfm.cc
 )
 target_link_libraries(ento3d_sfm PUBLIC ento3d_core PRIVATE Ceres::ceres)
+# Features, tracking and geometry of the uncalibrated SfM.
+target_link_libraries(ento3d_sfm PUBLIC opencv_imgproc opencv_features2d
+                      PRIVATE opencv_calib3d opencv_objdetect opencv_video)
 
 ento3d_add_test(sfm rig_bundle_adjustment SOURCES rig_bundle_adjustment_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
+ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)

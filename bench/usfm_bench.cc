@@ -1,0 +1,270 @@
+// usfm_bench: `ento3d sfm`'s image-queue SfM on a calibrated real sequence
+// (Middlebury templeRing by default) side by side, in the same run, with
+// colmap feature_extractor + exhaustive_matcher + mapper on the same
+// images (CPU). Per method: registered images, mean reprojection error, 3D
+// points, mean / max rotation error after Sim3 alignment onto the given
+// calibration, time per stage (median of --runs) and peak memory; plus the
+// machine's core count.
+//
+//   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
+//              [--guess-focal] [--partners 6] [--work DIR]
+//   usfm_bench --dataset DIR --no-truth   (sets without calibration)
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "colmap_bridge/middlebury.h"
+#include "colmap_bridge/model_io.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "sfm/sequence_sfm.h"
+#include "synth/pose_metrics.h"
+
+namespace fs = std::filesystem;
+using namespace ento3d;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+struct Args {
+  std::string dataset = ENTO3D_DATASETS_DIR "/middlebury/templeRing";
+  std::string par;  // default: the dataset's *_par.txt
+  std::string work = "/tmp/usfm_bench";
+  int runs = 1;
+  int partners = 6;
+  bool colmap = true, truth = true, guess_focal = false;
+};
+
+struct Row {
+  std::string method;
+  size_t images = 0, registered = 0, points = 0, parts = 0;
+  double reprojection_px = 0, rotation_mean_deg = NAN, rotation_max_deg = NAN;
+  std::vector<double> extract_s, match_s, map_s, total_s;
+  std::vector<double> cpu_s;  // user + system CPU seconds of the whole run
+  double peak_mb = 0;
+};
+
+void Score(const Reconstruction& model, const Reconstruction* truth, Row* row) {
+  Reconstruction copy = model;
+  row->reprojection_px = copy.UpdateReprojectionErrors();
+  row->registered = model.images().size();
+  row->points = model.points3D().size();
+  if (!truth || model.images().size() < 3) return;
+  PoseMetricsOptions options;
+  options.align = true;
+  const PoseMetrics metrics = EvaluatePoses(model, *truth, {}, options);
+  row->rotation_mean_deg = metrics.rotation_deg.mean;
+  row->rotation_max_deg = metrics.rotation_deg.max;
+}
+
+const Reconstruction& Largest(const std::vector<SfmPart>& parts) {
+  return std::max_element(parts.begin(), parts.end(),
+                          [](const SfmPart& a, const SfmPart& b) {
+                            return a.reconstruction.images().size() <
+                                   b.reconstruction.images().size();
+                          })
+      ->reconstruction;
+}
+
+double CpuSeconds(int who) {
+  rusage usage{};
+  getrusage(who, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double PeakMb(int who) {
+  rusage usage{};
+  getrusage(who, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+void RunOurs(const Args& args, const std::vector<fs::path>& images,
+             const Camera* camera, const Reconstruction* truth, Row* row) {
+  SequenceSfmOptions options;
+  options.pairs.preselect_partners = args.partners;
+  for (int run = 0; run < args.runs; ++run) {
+    const auto start = Clock::now();
+    const double cpu = CpuSeconds(RUSAGE_SELF);
+    const SequenceSfmSummary summary =
+        RunSequenceSfm(images, args.dataset, camera, options);
+    row->total_s.push_back(Seconds(start));
+    row->cpu_s.push_back(CpuSeconds(RUSAGE_SELF) - cpu);
+    row->extract_s.push_back(summary.feature_seconds);
+    row->match_s.push_back(summary.matching_seconds);
+    row->map_s.push_back(summary.sfm_seconds);
+    row->parts = summary.sfm.parts.size();
+    if (!summary.sfm.parts.empty())
+      Score(Largest(summary.sfm.parts), truth, row);
+  }
+  row->peak_mb = PeakMb(RUSAGE_SELF);
+}
+
+void Colmap(const std::string& command) {
+  const std::string full =
+      "QT_QPA_PLATFORM=offscreen colmap " + command + " > /dev/null 2>&1";
+  Require(std::system(full.c_str()) == 0, "colmap failed: ", full);
+}
+
+void RunColmap(const Args& args, const Reconstruction* truth, Row* row) {
+  for (int run = 0; run < args.runs; ++run) {
+    const fs::path work = fs::path(args.work) / "colmap";
+    fs::remove_all(work);
+    fs::create_directories(work / "sparse");
+    const std::string db = (work / "database.db").string();
+    auto start = Clock::now();
+    const double cpu = CpuSeconds(RUSAGE_CHILDREN);
+    Colmap("feature_extractor --database_path " + db + " --image_path " +
+           args.dataset +
+           " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0");
+    row->extract_s.push_back(Seconds(start));
+    auto stage = Clock::now();
+    Colmap("exhaustive_matcher --database_path " + db +
+           " --SiftMatching.use_gpu 0");
+    row->match_s.push_back(Seconds(stage));
+    stage = Clock::now();
+    Colmap("mapper --database_path " + db + " --image_path " + args.dataset +
+           " --output_path " + (work / "sparse").string());
+    row->map_s.push_back(Seconds(stage));
+    row->total_s.push_back(Seconds(start));
+    row->cpu_s.push_back(CpuSeconds(RUSAGE_CHILDREN) - cpu);
+    std::vector<Reconstruction> models;
+    for (const auto& entry : fs::directory_iterator(work / "sparse"))
+      if (IsModelFolder(entry.path()))
+        models.push_back(ReadModel(entry.path()));
+    row->parts = models.size();
+    if (models.empty()) continue;
+    const auto largest = std::max_element(
+        models.begin(), models.end(), [](const auto& a, const auto& b) {
+          return a.images().size() < b.images().size();
+        });
+    Score(*largest, truth, row);
+  }
+  row->peak_mb = PeakMb(RUSAGE_CHILDREN);
+}
+
+void Print(const std::vector<Row>& rows) {
+  std::printf(
+      "\n| method | images | registered | parts | points | reproj px | "
+      "rot mean deg | rot max deg | extract s | match s | map s | total s | "
+      "CPU s | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "---|\n");
+  for (const Row& r : rows)
+    std::printf(
+        "| %s | %zu | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.1f | "
+        "%.1f | %.1f | %.1f | %.1f | %.0f |\n",
+        r.method.c_str(), r.images, r.registered, r.parts, r.points,
+        r.reprojection_px, r.rotation_mean_deg, r.rotation_max_deg,
+        Median(r.extract_s), Median(r.match_s), Median(r.map_s),
+        Median(r.total_s), Median(r.cpu_s), r.peak_mb);
+  std::printf(
+      "\ncores: %u; times are medians of the runs, wall clock "
+      "(stage columns) and user+system CPU of the whole run\n",
+      std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--dataset")
+      args.dataset = next();
+    else if (a == "--par")
+      args.par = next();
+    else if (a == "--work")
+      args.work = next();
+    else if (a == "--runs")
+      args.runs = std::stoi(next());
+    else if (a == "--partners")
+      args.partners = std::stoi(next());
+    else if (a == "--no-colmap")
+      args.colmap = false;
+    else if (a == "--no-truth")
+      args.truth = false;
+    else if (a == "--guess-focal")
+      args.guess_focal = true;
+    else {
+      std::fprintf(stderr, "unknown argument %s (see the header)\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    if (!fs::is_directory(args.dataset)) {
+      std::printf("dataset %s absent; nothing to measure\n",
+                  args.dataset.c_str());
+      return 0;
+    }
+    std::vector<fs::path> images;
+    for (const auto& entry : fs::directory_iterator(args.dataset)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".png" || ext == ".jpg" || ext == ".JPG")
+        images.push_back(entry.path());
+    }
+    std::sort(images.begin(), images.end());
+    std::unique_ptr<Reconstruction> truth;
+    if (args.truth) {
+      fs::path par = args.par;
+      if (par.empty())
+        for (const auto& entry : fs::directory_iterator(args.dataset))
+          if (entry.path().string().find("_par.txt") != std::string::npos)
+            par = entry.path();
+      MiddleburyOptions middlebury;
+      const cv::Mat first = ReadImage(images.at(0), ImageReadMode::kGray);
+      middlebury.width = first.cols;
+      middlebury.height = first.rows;
+      truth =
+          std::make_unique<Reconstruction>(ReadMiddleburyPar(par, middlebury));
+    }
+    std::unique_ptr<Camera> camera;
+    if (truth && !args.guess_focal)
+      camera = std::make_unique<Camera>(truth->cameras().begin()->second);
+    std::vector<Row> rows;
+    Row ours;
+    ours.method = std::string("ento3d sfm (sift, queue 15/6") +
+                  (camera ? ", given K)" : ", guessed f)");
+    ours.images = images.size();
+    RunOurs(args, images, camera.get(), truth.get(), &ours);
+    rows.push_back(ours);
+    if (args.colmap) {
+      Row colmap;
+      colmap.method = "colmap 3.8 (cpu, exhaustive)";
+      colmap.images = images.size();
+      RunColmap(args, truth.get(), &colmap);
+      rows.push_back(colmap);
+    }
+    std::printf("dataset: %s (%zu images)\n", args.dataset.c_str(),
+                images.size());
+    Print(rows);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "usfm_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,175 @@
+// ento3d sfm IMAGES_DIR --out DIR: uncalibrated structure from motion of a
+// hand-held or drone sequence (sfm/sequence_sfm.h). Writes each
+// reconstructed part as a COLMAP model (colmap_bridge) and a PLY of its
+// points and camera centres. This file only wires the two.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "colmap_bridge/model_io.h"
+#include "colmap_bridge/reconstruction_ply.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "sfm/sequence_sfm.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d::cli {
+namespace {
+
+struct SfmCommandOptions {
+  std::string images;   // folder of the sequence's images
+  std::string out;      // output folder
+  std::string camera;   // COLMAP model folder whose first camera starts
+  double focal_px = 0;  // starting focal length (0: guess or --camera)
+  std::string detector = "sift";
+  bool text = false;  // text models instead of binary
+  bool fix_intrinsics = false;
+  SequenceSfmOptions sfm;
+};
+
+std::vector<fs::path> ListImages(const fs::path& folder) {
+  Require<FileError>(fs::is_directory(folder), "image folder ", folder.string(),
+                     " does not exist or is not a folder");
+  std::vector<fs::path> images;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" ||
+        ext == ".tiff" || ext == ".bmp")
+      images.push_back(entry.path());
+  }
+  std::sort(images.begin(), images.end());
+  Require(images.size() >= 2, "structure from motion needs at least 2 images; ",
+          folder.string(), " holds ", images.size(), " (png, jpg, tif or bmp)");
+  return images;
+}
+
+void RunSfm(SfmCommandOptions options) {
+  const fs::path folder(options.images);
+  const std::vector<fs::path> images = ListImages(folder);
+  options.sfm.features.detector = ParseFeatureDetector(options.detector);
+  options.sfm.sfm.refine_focal_length = !options.fix_intrinsics;
+  options.sfm.sfm.refine_extra_params = !options.fix_intrinsics;
+  std::unique_ptr<Camera> camera;
+  if (!options.camera.empty()) {
+    const Reconstruction model = ReadModel(options.camera);
+    Require<FormatError>(!model.cameras().empty(), "model ", options.camera,
+                         " has no camera");
+    camera = std::make_unique<Camera>(model.cameras().begin()->second);
+  } else if (options.focal_px > 0) {
+    const cv::Mat first = ReadImage(images.front(), ImageReadMode::kGray);
+    camera = std::make_unique<Camera>(
+        Camera::FromFocalLength(CameraModelId::kSimpleRadial, options.focal_px,
+                                first.cols, first.rows));
+  }
+  const SequenceSfmSummary summary =
+      RunSequenceSfm(images, folder, camera.get(), options.sfm);
+
+  const fs::path out(options.out);
+  const ModelFormat format =
+      options.text ? ModelFormat::kText : ModelFormat::kBinary;
+  std::printf(
+      "%zu images, %zu key images, %ld features, %d/%d pairs "
+      "verified (%ld matches), %ld tracks\n",
+      images.size(), summary.key_images.size(), summary.features,
+      summary.verified_pairs, summary.tried_pairs, summary.verified_matches,
+      summary.sfm.tracks);
+  for (const SfmPart& part : summary.sfm.parts) {
+    Reconstruction reconstruction = part.reconstruction;
+    const double error = reconstruction.UpdateReprojectionErrors();
+    const fs::path model = out / "sparse" / part.name;
+    WriteModel(model, reconstruction, format);
+    const fs::path ply = out / "sparse" / (part.name + ".ply");
+    WriteReconstructionPly(ply, reconstruction);
+    std::printf(
+        "part %s: %zu images (%s .. %s), %zu points, %.3f px mean "
+        "reprojection error -> %s, %s\n",
+        part.name.c_str(), reconstruction.images().size(),
+        part.first_image.c_str(), part.last_image.c_str(),
+        reconstruction.points3D().size(), error, model.string().c_str(),
+        ply.string().c_str());
+  }
+  for (const std::string& name : summary.duplicate_images)
+    std::printf("duplicate (skipped): %s\n", name.c_str());
+  if (!summary.sfm.unregistered.empty()) {
+    std::printf("not registered (%zu):", summary.sfm.unregistered.size());
+    for (const std::string& name : summary.sfm.unregistered)
+      std::printf(" %s", name.c_str());
+    std::printf("\n");
+  }
+  std::printf("time: features %.1f s, matching %.1f s, sfm %.1f s\n",
+              summary.feature_seconds, summary.matching_seconds,
+              summary.sfm_seconds);
+  Require(!summary.sfm.parts.empty(),
+          "no part of the sequence could be reconstructed (no image pair "
+          "with enough verified matches and parallax); try --detector sift, "
+          "more --max-features or a wider --match-window");
+}
+
+}  // namespace
+
+void AddSfmCommand(CLI::App& app) {
+  auto options = std::make_shared<SfmCommandOptions>();
+  SequenceSfmOptions& s = options->sfm;
+  CLI::App* cmd = app.add_subcommand(
+      "sfm",
+      "Uncalibrated structure from motion of an image sequence (hand-held, "
+      "drone): features, matching of nearby images, image-queue incremental "
+      "SfM with local and global bundle adjustment -> OUT/sparse/<part>/");
+  cmd->add_option("images", options->images,
+                  "Folder of the sequence's images (sorted by name)")
+      ->required();
+  cmd->add_option("--out", options->out, "Output folder")->required();
+  cmd->add_option("--camera", options->camera,
+                  "COLMAP model folder whose first camera gives the starting "
+                  "intrinsics (e.g. from `ento3d import middlebury`)");
+  cmd->add_option("--focal", options->focal_px,
+                  "Starting focal length in pixels (default: 1.2 x the "
+                  "larger image side)");
+  cmd->add_flag("--fix-intrinsics", options->fix_intrinsics,
+                "Hold focal length and distortion instead of refining them");
+  cmd->add_option("--detector", options->detector,
+                  "fast, shi-tomasi, hessian or sift")
+      ->check(CLI::IsMember({"fast", "shi-tomasi", "hessian", "sift"}))
+      ->capture_default_str();
+  cmd->add_flag("--hog", s.features.add_hog,
+                "Append HOG descriptors (mixed features)");
+  cmd->add_option("--max-features", s.features.max_features,
+                  "Most features per image")
+      ->capture_default_str();
+  cmd->add_option("--match-window", s.pairs.window,
+                  "Each image is matched with this many following ones")
+      ->capture_default_str();
+  cmd->add_flag("--close-loop", s.pairs.close_loop,
+                "Also match the last images with the first (rings)");
+  cmd->add_option("--partners", s.pairs.preselect_partners,
+                  "Also match each image with its N best partners found by "
+                  "matching the strongest features of all pairs (0: off)")
+      ->capture_default_str();
+  cmd->add_flag("--key-images", s.select_key_images,
+                "Select key images first (dense sequences)");
+  cmd->add_option("--queue", s.sfm.queue_size,
+                  "m: images in the local adjustment's queue")
+      ->capture_default_str();
+  cmd->add_option("--step", s.sfm.queue_step,
+                  "k: new images between local adjustments")
+      ->capture_default_str();
+  cmd->add_option("--min-common", s.sfm.min_common_points,
+                  "Fewest reconstructed points to register an image")
+      ->capture_default_str();
+  cmd->add_option("--max-error", s.sfm.max_reprojection_px,
+                  "Reprojection threshold, pixels")
+      ->capture_default_str();
+  cmd->add_option("--threads", s.sfm.num_threads, "Ceres threads")
+      ->capture_default_str();
+  cmd->add_flag("--text", options->text, "Write text models (default: binary)");
+  cmd->callback([options] { RunSfm(*options); });
+}
+
+}  // namespace ento3d::cli

@@ -1,0 +1,215 @@
+#include "sfm/feature_detection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "core/error.h"
+#include "sfm/hessian_detector.h"
+
+namespace ento3d {
+namespace {
+
+constexpr int kHogWindow = 32;  // HOG window around each point (pixels)
+
+std::vector<cv::KeyPoint> DetectCorners(const cv::Mat& gray,
+                                        const FeatureOptions& options) {
+  std::vector<cv::KeyPoint> keypoints;
+  if (options.detector == FeatureDetector::kFast) {
+    cv::FAST(gray, keypoints, options.fast_threshold, true);
+  } else {
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(gray, corners, options.max_features,
+                            options.shi_tomasi_quality,
+                            options.min_distance_px);
+    // goodFeaturesToTrack returns the strongest first; keep that order as
+    // the response.
+    for (size_t i = 0; i < corners.size(); ++i)
+      keypoints.emplace_back(corners[i], 1.0f, -1.0f,
+                             static_cast<float>(corners.size() - i));
+  }
+  for (cv::KeyPoint& kp : keypoints) {
+    kp.size = static_cast<float>(options.corner_size_px);
+    kp.angle = 0;  // upright: sequences keep the camera's roll
+  }
+  return keypoints;
+}
+
+// Keeps the strongest `max_features`, then drops any point closer than
+// `min_distance` to a stronger one (FAST clusters along edges).
+void KeepStrongest(int max_features, double min_distance,
+                   std::vector<cv::KeyPoint>* keypoints) {
+  std::sort(keypoints->begin(), keypoints->end(),
+            [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+              return a.response > b.response;
+            });
+  if (min_distance > 0) {
+    const double cell = min_distance;
+    std::vector<cv::KeyPoint> kept;
+    std::unordered_map<long, std::vector<cv::Point2f>> cells;
+    for (const cv::KeyPoint& kp : *keypoints) {
+      const long cx = static_cast<long>(kp.pt.x / cell);
+      const long cy = static_cast<long>(kp.pt.y / cell);
+      bool near = false;
+      for (long dy = -1; dy <= 1 && !near; ++dy)
+        for (long dx = -1; dx <= 1 && !near; ++dx) {
+          auto it = cells.find((cy + dy) * 100000 + cx + dx);
+          if (it == cells.end()) continue;
+          for (const cv::Point2f& p : it->second)
+            if (std::hypot(p.x - kp.pt.x, p.y - kp.pt.y) < min_distance) {
+              near = true;
+              break;
+            }
+        }
+      if (near) continue;
+      cells[cy * 100000 + cx].push_back(kp.pt);
+      kept.push_back(kp);
+      if (static_cast<int>(kept.size()) >= max_features) break;
+    }
+    *keypoints = std::move(kept);
+  }
+  if (static_cast<int>(keypoints->size()) > max_features)
+    keypoints->resize(max_features);
+}
+
+// HOG over a 32x32 window centred on each point (image padded by
+// reflection so that every window exists), one unit row per point.
+cv::Mat HogDescriptors(const cv::Mat& gray,
+                       const std::vector<cv::KeyPoint>& keypoints) {
+  cv::HOGDescriptor hog(cv::Size(kHogWindow, kHogWindow), cv::Size(16, 16),
+                        cv::Size(8, 8), cv::Size(8, 8), 9);
+  const int pad = kHogWindow / 2;
+  cv::Mat padded;
+  cv::copyMakeBorder(gray, padded, pad, pad, pad, pad, cv::BORDER_REFLECT);
+  std::vector<cv::Point> locations;
+  locations.reserve(keypoints.size());
+  for (const cv::KeyPoint& kp : keypoints)
+    locations.emplace_back(
+        std::clamp(static_cast<int>(std::lround(kp.pt.x)), 0, gray.cols - 1),
+        std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, gray.rows - 1));
+  std::vector<float> values;
+  hog.compute(padded, values, cv::Size(), cv::Size(), locations);
+  const int length = static_cast<int>(hog.getDescriptorSize());
+  Require(values.size() == keypoints.size() * length, "HOG returned ",
+          values.size(), " values for ", keypoints.size(), " points");
+  cv::Mat rows(static_cast<int>(keypoints.size()), length, CV_32F);
+  std::copy(values.begin(), values.end(), rows.ptr<float>());
+  return rows;
+}
+
+void NormaliseRows(cv::Mat* rows) {
+  for (int r = 0; r < rows->rows; ++r) {
+    cv::Mat row = rows->row(r);
+    const double norm = cv::norm(row);
+    if (norm > 1e-12) row /= norm;
+  }
+}
+
+}  // namespace
+
+FeatureDetector ParseFeatureDetector(const std::string& name) {
+  if (name == "fast") return FeatureDetector::kFast;
+  if (name == "shi-tomasi") return FeatureDetector::kShiTomasi;
+  if (name == "hessian") return FeatureDetector::kHessian;
+  if (name == "sift") return FeatureDetector::kSift;
+  throw OptionError(StrCat("unknown feature detector '", name,
+                           "'; use fast, shi-tomasi, hessian or sift"));
+}
+
+std::string FeatureDetectorName(FeatureDetector detector) {
+  switch (detector) {
+    case FeatureDetector::kFast:
+      return "fast";
+    case FeatureDetector::kShiTomasi:
+      return "shi-tomasi";
+    case FeatureDetector::kHessian:
+      return "hessian";
+    case FeatureDetector::kSift:
+      return "sift";
+  }
+  return "?";
+}
+
+bool FeatureOptions::Check(std::string* error) const {
+  if (max_features < 8) {
+    *error = StrCat("max features ", max_features, " must be >= 8");
+    return false;
+  }
+  if (!(hog_weight > 0) || !std::isfinite(hog_weight)) {
+    *error = StrCat("HOG weight ", hog_weight, " must be > 0");
+    return false;
+  }
+  if (fast_threshold < 1 || fast_threshold > 254) {
+    *error = StrCat("FAST threshold ", fast_threshold, " must be in 1..254");
+    return false;
+  }
+  if (!(shi_tomasi_quality > 0 && shi_tomasi_quality < 1)) {
+    *error =
+        StrCat("Shi-Tomasi quality ", shi_tomasi_quality, " must be in (0, 1)");
+    return false;
+  }
+  if (!(sift_contrast_threshold > 0 && sift_contrast_threshold < 1)) {
+    *error = StrCat("SIFT contrast threshold ", sift_contrast_threshold,
+                    " must be in (0, 1)");
+    return false;
+  }
+  if (!(min_distance_px >= 0) || !(corner_size_px >= 2)) {
+    *error = StrCat("min distance ", min_distance_px, " must be >= 0 and ",
+                    "corner size ", corner_size_px, " >= 2 pixels");
+    return false;
+  }
+  HessianDetectorOptions hessian{hessian_threshold, hessian_octaves};
+  return hessian.Check(error);
+}
+
+ImageFeatures DetectFeatures(const cv::Mat& image,
+                             const FeatureOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  Require(!image.empty() && image.depth() == CV_8U,
+          "feature detection needs a non-empty 8-bit image");
+  cv::Mat gray = image;
+  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  Require(gray.channels() == 1, "feature detection needs a grey or BGR image");
+
+  ImageFeatures features;
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features, 3,
+                                            options.sift_contrast_threshold);
+  if (options.detector == FeatureDetector::kSift) {
+    sift->detect(gray, features.keypoints);
+    KeepStrongest(options.max_features, 0.0, &features.keypoints);
+    sift->compute(gray, features.keypoints, features.descriptors);
+  } else {
+    if (options.detector == FeatureDetector::kHessian) {
+      features.keypoints = DetectHessianKeypoints(
+          gray, {options.hessian_threshold, options.hessian_octaves});
+    } else {
+      features.keypoints = DetectCorners(gray, options);
+    }
+    KeepStrongest(options.max_features, options.min_distance_px,
+                  &features.keypoints);
+    // Gradient histograms (SIFT's descriptor) at the detector's points and
+    // scales, upright.
+    sift->compute(gray, features.keypoints, features.descriptors);
+  }
+  if (features.keypoints.empty()) {
+    features.descriptors = cv::Mat(0, 128, CV_32F);
+    return features;
+  }
+  features.descriptors.convertTo(features.descriptors, CV_32F);
+  NormaliseRows(&features.descriptors);
+  if (options.add_hog) {
+    cv::Mat hog = HogDescriptors(gray, features.keypoints);
+    NormaliseRows(&hog);
+    hog *= options.hog_weight;
+    cv::hconcat(features.descriptors, hog, features.descriptors);
+    NormaliseRows(&features.descriptors);
+  }
+  return features;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,63 @@
+// Feature points and descriptors for uncalibrated SfM: FAST, Shi-Tomasi
+// (minimum eigenvalue) and our Hessian-determinant detector, each with a
+// gradient-histogram descriptor, optionally concatenated with HOG ("mixed
+// features", as the mobile-phone SfM paper combines them), and OpenCV's SIFT
+// as the reference.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace ento3d {
+
+enum class FeatureDetector { kFast, kShiTomasi, kHessian, kSift };
+
+// "fast", "shi-tomasi", "hessian", "sift"; throws OptionError otherwise.
+FeatureDetector ParseFeatureDetector(const std::string& name);
+std::string FeatureDetectorName(FeatureDetector detector);
+
+struct FeatureOptions {
+  // Which detector finds the points.
+  FeatureDetector detector = FeatureDetector::kSift;
+  // Most points kept per image (strongest first).
+  int max_features = 4000;
+  // Append a HOG descriptor to each point's descriptor (mixed features).
+  bool add_hog = false;
+  // Weight of the HOG part against the main descriptor (both unit length).
+  double hog_weight = 0.5;
+  // FAST: segment-test intensity threshold (0-255).
+  int fast_threshold = 20;
+  // Shi-Tomasi: quality level relative to the strongest corner.
+  double shi_tomasi_quality = 0.005;
+  // Corners closer than this (pixels) are suppressed.
+  double min_distance_px = 4.0;
+  // Hessian: threshold on the normalised determinant response.
+  double hessian_threshold = 1e-4;
+  // Hessian: octaves of the box-filter scale space.
+  int hessian_octaves = 4;
+  // SIFT: contrast threshold (OpenCV's default 0.04 keeps few points on
+  // dark, low-contrast objects).
+  double sift_contrast_threshold = 0.02;
+  // Descriptor support diameter (pixels) for corner detectors without scale.
+  double corner_size_px = 6.0;
+
+  bool Check(std::string* error) const;
+};
+
+struct ImageFeatures {
+  // Keypoints in OpenCV's pixel convention (centre of the top-left pixel at
+  // 0, 0), strongest first; `size` is the support diameter, `response` the
+  // detector score.
+  std::vector<cv::KeyPoint> keypoints;
+  // One CV_32F row per keypoint, unit length (L2 matching).
+  cv::Mat descriptors;
+};
+
+// Detects and describes features in an 8-bit image (grey or BGR). Throws
+// OptionError for bad options, Error for an empty image.
+ImageFeatures DetectFeatures(const cv::Mat& image,
+                             const FeatureOptions& options);
+
+}  // namespace ento3d

@@ -1,0 +1,152 @@
+#include "sfm/feature_detection.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "sfm/feature_matching.h"
+#include "sfm/hessian_detector.h"
+
+namespace ento3d {
+namespace {
+
+// Random blobs of several sizes on a mid-grey background: corners and
+// blobs at many scales.
+cv::Mat TexturedImage(int width, int height, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  cv::Mat image(height, width, CV_8UC1, cv::Scalar(128));
+  for (int i = 0; i < 400; ++i) {
+    const cv::Point centre(unit(random) * width, unit(random) * height);
+    const int radius = 2 + static_cast<int>(unit(random) * 14);
+    const int value = static_cast<int>(unit(random) * 255);
+    if (i % 2)
+      cv::circle(image, centre, radius, cv::Scalar(value), cv::FILLED);
+    else
+      cv::rectangle(image, centre, centre + cv::Point(radius, radius * 2),
+                    cv::Scalar(value), cv::FILLED);
+  }
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
+  return image;
+}
+
+struct WarpCase {
+  FeatureDetector detector;
+  bool hog;
+  double angle_deg;
+  double scale;
+};
+
+// Fraction of matches that agree with the known warp within 3 pixels.
+double CorrectFraction(const ImageFeatures& a, const ImageFeatures& b,
+                       const std::vector<std::pair<int, int>>& matches,
+                       const cv::Mat& warp, int* correct) {
+  *correct = 0;
+  for (const auto& [i, j] : matches) {
+    const cv::Point2f p = a.keypoints[i].pt;
+    const cv::Point2f expected(
+        warp.at<double>(0, 0) * p.x + warp.at<double>(0, 1) * p.y +
+            warp.at<double>(0, 2),
+        warp.at<double>(1, 0) * p.x + warp.at<double>(1, 1) * p.y +
+            warp.at<double>(1, 2));
+    *correct += cv::norm(expected - b.keypoints[j].pt) < 3.0;
+  }
+  return matches.empty() ? 0.0 : static_cast<double>(*correct) / matches.size();
+}
+
+class WarpedMatchTest : public ::testing::TestWithParam<WarpCase> {};
+
+TEST_P(WarpedMatchTest, MatchesAgreeWithTheKnownWarp) {
+  const WarpCase c = GetParam();
+  const cv::Mat image = TexturedImage(480, 360, 7);
+  cv::Mat warp =
+      cv::getRotationMatrix2D(cv::Point2f(240, 180), c.angle_deg, c.scale);
+  warp.at<double>(0, 2) += 7.0;
+  warp.at<double>(1, 2) -= 4.0;
+  cv::Mat warped;
+  cv::warpAffine(image, warped, warp, image.size(), cv::INTER_LINEAR,
+                 cv::BORDER_CONSTANT, cv::Scalar(128));
+  FeatureOptions options;
+  options.detector = c.detector;
+  options.add_hog = c.hog;
+  options.max_features = 1500;
+  const ImageFeatures a = DetectFeatures(image, options);
+  const ImageFeatures b = DetectFeatures(warped, options);
+  ASSERT_GT(a.keypoints.size(), 100u) << FeatureDetectorName(c.detector);
+  ASSERT_EQ(a.descriptors.rows, static_cast<int>(a.keypoints.size()));
+  if (c.hog) EXPECT_GT(a.descriptors.cols, 128);
+  const auto matches = MatchDescriptors(a.descriptors, b.descriptors, {});
+  int correct = 0;
+  const double fraction = CorrectFraction(a, b, matches, warp, &correct);
+  EXPECT_GT(correct, 50) << FeatureDetectorName(c.detector);
+  EXPECT_GT(fraction, 0.8) << FeatureDetectorName(c.detector);
+
+  // A fundamental-matrix RANSAC keeps the correct matches.
+  std::vector<Eigen::Vector2d> pa, pb;
+  for (const auto& kp : a.keypoints) pa.emplace_back(kp.pt.x, kp.pt.y);
+  for (const auto& kp : b.keypoints) pb.emplace_back(kp.pt.x, kp.pt.y);
+  VerifyOptions verify;
+  verify.model = VerificationModel::kFundamental;
+  const VerifiedPair verified = VerifyMatches(pa, pb, matches, 500, verify);
+  EXPECT_TRUE(verified.verified);
+  int verified_correct = 0;
+  EXPECT_GT(CorrectFraction(a, b, verified.inliers, warp, &verified_correct),
+            fraction - 1e-9);
+}
+
+// The corner detectors and ours describe upright points: a shift and a
+// scale change; SIFT (orientation-invariant) also a rotation.
+INSTANTIATE_TEST_SUITE_P(
+    Detectors, WarpedMatchTest,
+    ::testing::Values(WarpCase{FeatureDetector::kFast, false, 0, 1.0},
+                      WarpCase{FeatureDetector::kShiTomasi, false, 0, 1.0},
+                      WarpCase{FeatureDetector::kShiTomasi, true, 0, 1.0},
+                      WarpCase{FeatureDetector::kHessian, false, 3, 1.15},
+                      WarpCase{FeatureDetector::kHessian, true, 0, 1.15},
+                      WarpCase{FeatureDetector::kSift, false, 30, 1.2}));
+
+TEST(HessianDetectorTest, FindsBlobsAtTheirScale) {
+  cv::Mat image(200, 400, CV_8UC1, cv::Scalar(0));
+  cv::circle(image, cv::Point(100, 100), 4, cv::Scalar(255), cv::FILLED);
+  cv::circle(image, cv::Point(280, 100), 12, cv::Scalar(255), cv::FILLED);
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
+  const auto keypoints = DetectHessianKeypoints(image, {1e-3, 4});
+  const cv::KeyPoint* small = nullptr;
+  const cv::KeyPoint* large = nullptr;
+  for (const auto& kp : keypoints) {
+    if (cv::norm(kp.pt - cv::Point2f(100, 100)) < 2 &&
+        (!small || kp.response > small->response))
+      small = &kp;
+    if (cv::norm(kp.pt - cv::Point2f(280, 100)) < 3 &&
+        (!large || kp.response > large->response))
+      large = &kp;
+  }
+  ASSERT_NE(small, nullptr);
+  ASSERT_NE(large, nullptr);
+  EXPECT_GT(large->size, 1.8 * small->size);
+}
+
+TEST(FeatureDetectionTest, RejectsBadInput) {
+  FeatureOptions options;
+  EXPECT_THROW(DetectFeatures(cv::Mat(), options), Error);
+  options.max_features = 2;
+  EXPECT_THROW(DetectFeatures(TexturedImage(64, 64, 1), options), OptionError);
+  EXPECT_THROW(ParseFeatureDetector("surf"), OptionError);
+  EXPECT_EQ(ParseFeatureDetector("hessian"), FeatureDetector::kHessian);
+}
+
+TEST(FeatureMatchingTest, RatioTestDropsAmbiguousMatches) {
+  // b holds two copies of a's first row: a's row 0 has no clear nearest
+  // neighbour (ratio test fails), a's row 1 matches b's row 2.
+  cv::Mat a = (cv::Mat_<float>(2, 2) << 1, 0, 0, 1);
+  cv::Mat b = (cv::Mat_<float>(3, 2) << 1, 0, 1, 0, 0, 1);
+  const auto matches = MatchDescriptors(a, b, {});
+  ASSERT_EQ(matches.size(), 1u);
+  EXPECT_EQ(matches[0], std::make_pair(1, 2));
+}
+
+}  // namespace
+}  // namespace ento3d

@@ -1,0 +1,57 @@
+// Descriptor matching (nearest neighbour with Lowe's ratio test and a mutual
+// check) and geometric verification of the matches of an image pair by an
+// essential matrix (known intrinsics) or a fundamental matrix with RANSAC.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace ento3d {
+
+struct MatchOptions {
+  // Best distance must be below this fraction of the second best.
+  double ratio = 0.8;
+  // Keep a match only when each point is the other's nearest neighbour.
+  bool mutual = true;
+  bool Check(std::string* error) const;
+};
+
+// Index pairs (into a's rows, into b's rows). Descriptors are CV_32F rows
+// of equal width; empty inputs give no matches.
+std::vector<std::pair<int, int>> MatchDescriptors(const cv::Mat& a,
+                                                  const cv::Mat& b,
+                                                  const MatchOptions& options);
+
+enum class VerificationModel { kEssential, kFundamental };
+
+struct VerifyOptions {
+  // Essential matrix on normalised coordinates, or fundamental on pixels.
+  VerificationModel model = VerificationModel::kEssential;
+  // RANSAC inlier threshold in pixels (epipolar distance).
+  double max_error_px = 2.0;
+  // RANSAC confidence.
+  double confidence = 0.999;
+  // Fewest inliers for the pair to count as verified.
+  int min_inliers = 15;
+  bool Check(std::string* error) const;
+};
+
+struct VerifiedPair {
+  std::vector<std::pair<int, int>> inliers;         // subset of the matches
+  Eigen::Matrix3d model = Eigen::Matrix3d::Zero();  // E or F
+  bool verified = false;  // at least min_inliers inliers
+};
+
+// `points_a` / `points_b` are the matched points: normalised camera
+// coordinates for kEssential (then `focal_px` converts the threshold),
+// pixels for kFundamental.
+VerifiedPair VerifyMatches(const std::vector<Eigen::Vector2d>& points_a,
+                           const std::vector<Eigen::Vector2d>& points_b,
+                           const std::vector<std::pair<int, int>>& matches,
+                           double focal_px, const VerifyOptions& options);
+
+}  // namespace ento3d

@@ -1,0 +1,72 @@
+#include "sfm/feature_tracks.h"
+
+#include <numeric>
+#include <unordered_map>
+
+#include "core/error.h"
+
+namespace ento3d {
+namespace {
+
+int FindRoot(std::vector<int>* parent, int x) {
+  while ((*parent)[x] != x) {
+    (*parent)[x] = (*parent)[(*parent)[x]];
+    x = (*parent)[x];
+  }
+  return x;
+}
+
+}  // namespace
+
+FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
+                                 const std::vector<TrackMatches>& pairs) {
+  const int num_views = static_cast<int>(points_per_view.size());
+  std::vector<int> offset(num_views + 1, 0);
+  for (int v = 0; v < num_views; ++v)
+    offset[v + 1] = offset[v] + points_per_view[v];
+  std::vector<int> parent(offset[num_views]);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const TrackMatches& pair : pairs) {
+    Require(pair.a >= 0 && pair.a < num_views && pair.b >= 0 &&
+                pair.b < num_views && pair.a != pair.b,
+            "matches name views ", pair.a, " and ", pair.b, " of ", num_views);
+    for (const auto& [i, j] : *pair.matches) {
+      Require(i >= 0 && i < points_per_view[pair.a] && j >= 0 &&
+                  j < points_per_view[pair.b],
+              "match (", i, ", ", j, ") between views ", pair.a, " and ",
+              pair.b, " names a point that does not exist");
+      const int ra = FindRoot(&parent, offset[pair.a] + i);
+      const int rb = FindRoot(&parent, offset[pair.b] + j);
+      if (ra != rb) parent[ra] = rb;
+    }
+  }
+  FeatureTracks result;
+  result.track_of.resize(num_views);
+  for (int v = 0; v < num_views; ++v)
+    result.track_of[v].assign(points_per_view[v], -1);
+  std::unordered_map<int, int> track_of_root;
+  std::vector<std::vector<TrackObservation>> groups;
+  for (int v = 0; v < num_views; ++v) {
+    for (int p = 0; p < points_per_view[v]; ++p) {
+      const int root = FindRoot(&parent, offset[v] + p);
+      auto [it, inserted] =
+          track_of_root.emplace(root, static_cast<int>(groups.size()));
+      if (inserted) groups.emplace_back();
+      groups[it->second].push_back({v, p});
+    }
+  }
+  for (auto& group : groups) {
+    if (group.size() < 2) continue;
+    std::vector<TrackObservation> track;
+    for (const TrackObservation& o : group)
+      if (track.empty() || track.back().view != o.view) track.push_back(o);
+    if (track.size() < 2) continue;
+    const int id = static_cast<int>(result.tracks.size());
+    for (const TrackObservation& o : track)
+      result.track_of[o.view][o.point] = id;
+    result.tracks.push_back(std::move(track));
+  }
+  return result;
+}
+
+}  // namespace ento3d

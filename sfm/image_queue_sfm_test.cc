@@ -1,0 +1,179 @@
+#include "sfm/image_queue_sfm.h"
+
+#include <algorithm>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace ento3d {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 480;
+
+Camera TestCamera() {
+  return Camera::FromFocalLength(CameraModelId::kSimplePinhole, 600, kWidth,
+                                 kHeight);
+}
+
+// Cameras on an arc around the origin, looking at it.
+std::vector<Rigid3> ArcPoses(int count, double step_deg, double first_deg) {
+  std::vector<Rigid3> poses;
+  for (int i = 0; i < count; ++i) {
+    const double angle = (first_deg + i * step_deg) * M_PI / 180.0;
+    const Eigen::Vector3d centre(4 * std::sin(angle), 0.3 * std::sin(3 * angle),
+                                 -4 * std::cos(angle));
+    const Eigen::Vector3d z = (-centre).normalized();
+    const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
+    const Eigen::Vector3d y = z.cross(x);
+    Eigen::Matrix3d r;
+    r << x.transpose(), y.transpose(), z.transpose();
+    const Eigen::Quaterniond q(r);
+    poses.emplace_back(q, -(q * centre));
+  }
+  return poses;
+}
+
+struct SyntheticScene {
+  std::vector<SfmView> views;
+  std::vector<SfmPairMatches> pairs;
+  std::vector<Rigid3> poses;
+};
+
+// Random points in a cube, projected with pixel noise into each view (in a
+// shuffled order); pairs within `window` are matched by the true
+// correspondences, except across `break_after` (no overlap there).
+SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
+                         int break_after, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> cube(-1, 1);
+  std::normal_distribution<double> noise(0, 0.3);
+  const Camera camera = TestCamera();
+  std::vector<Eigen::Vector3d> points(1500);
+  for (auto& p : points)
+    p = Eigen::Vector3d(cube(random), cube(random), cube(random));
+  SyntheticScene scene;
+  scene.poses = poses;
+  const int n = static_cast<int>(poses.size());
+  // index[v][point] = keypoint index or -1.
+  std::vector<std::vector<int>> index(n, std::vector<int>(points.size(), -1));
+  for (int v = 0; v < n; ++v) {
+    SfmView view;
+    view.name = "view" + std::to_string(100 + v) + ".png";
+    std::vector<int> order(points.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::shuffle(order.begin(), order.end(), random);
+    for (const int p : order) {
+      Eigen::Vector2d xy;
+      if (!camera.Project(poses[v] * points[p], &xy)) continue;
+      xy += Eigen::Vector2d(noise(random), noise(random));
+      if (xy.x() < 0 || xy.y() < 0 || xy.x() > kWidth || xy.y() > kHeight)
+        continue;
+      index[v][p] = static_cast<int>(view.keypoints.size());
+      view.keypoints.push_back(xy);
+    }
+    scene.views.push_back(view);
+  }
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b <= std::min(n - 1, a + window); ++b) {
+      if (a <= break_after && b > break_after) continue;
+      SfmPairMatches pair{a, b, {}};
+      for (size_t p = 0; p < points.size(); ++p)
+        if (index[a][p] >= 0 && index[b][p] >= 0)
+          pair.matches.emplace_back(index[a][p], index[b][p]);
+      scene.pairs.push_back(pair);
+    }
+  return scene;
+}
+
+// Largest rotation error (degrees) after aligning the centres by a Sim3.
+double MaxRotationErrorDeg(const Reconstruction& reconstruction,
+                           const SyntheticScene& scene) {
+  Eigen::Matrix3Xd source(3, reconstruction.images().size());
+  Eigen::Matrix3Xd target(3, reconstruction.images().size());
+  int column = 0;
+  for (const auto& [id, image] : reconstruction.images()) {
+    source.col(column) = image.ProjectionCentre();
+    target.col(column) = scene.poses[id - 1].Centre();
+    ++column;
+  }
+  const Sim3 truth_from_estimate = Sim3::Estimate(source, target);
+  double worst = 0;
+  for (const auto& [id, image] : reconstruction.images()) {
+    const Rigid3 aligned =
+        truth_from_estimate.TransformPose(image.cam_from_world);
+    worst = std::max(worst, RotationDistanceDeg(aligned.rotation,
+                                                scene.poses[id - 1].rotation));
+  }
+  return worst;
+}
+
+TEST(ImageQueueSfmTest, RegistersAWholeSequenceAccurately) {
+  const SyntheticScene scene = MakeScene(ArcPoses(14, 6, -40), 3, 100, 1);
+  ImageQueueSfmOptions options;
+  options.queue_size = 6;
+  options.queue_step = 3;
+  const ImageQueueSfmSummary summary =
+      RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
+  ASSERT_EQ(summary.parts.size(), 1u);
+  const Reconstruction& model = summary.parts[0].reconstruction;
+  EXPECT_EQ(model.images().size(), 14u);
+  EXPECT_TRUE(summary.unregistered.empty());
+  EXPECT_GT(model.points3D().size(), 1000u);
+  EXPECT_GT(summary.local_adjustments, 0);
+  std::string error;
+  EXPECT_TRUE(model.Check(&error)) << error;
+  Reconstruction copy = model;
+  EXPECT_LT(copy.UpdateReprojectionErrors(), 0.6);
+  EXPECT_LT(MaxRotationErrorDeg(model, scene), 0.2);
+  EXPECT_NEAR(model.camera(1).MeanFocalLength(), 600, 6);
+}
+
+TEST(ImageQueueSfmTest, StartsWithAWrongFocalLengthAndRefinesIt) {
+  const SyntheticScene scene = MakeScene(ArcPoses(12, 7, -40), 3, 100, 2);
+  Camera wrong = TestCamera();
+  wrong.params[0] = 660;
+  const ImageQueueSfmSummary summary =
+      RunImageQueueSfm(wrong, scene.views, scene.pairs, {});
+  ASSERT_EQ(summary.parts.size(), 1u);
+  const Reconstruction& model = summary.parts[0].reconstruction;
+  EXPECT_EQ(model.images().size(), 12u);
+  EXPECT_NEAR(model.camera(1).MeanFocalLength(), 600, 12);
+  EXPECT_LT(MaxRotationErrorDeg(model, scene), 0.5);
+}
+
+TEST(ImageQueueSfmTest, ABrokenSequenceYieldsItsParts) {
+  const SyntheticScene scene = MakeScene(ArcPoses(12, 6, -40), 3, 5, 3);
+  const ImageQueueSfmSummary summary =
+      RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, {});
+  ASSERT_EQ(summary.parts.size(), 2u);
+  EXPECT_EQ(summary.parts[0].name, "0");
+  EXPECT_EQ(summary.parts[1].name, "1");
+  EXPECT_EQ(summary.parts[0].reconstruction.images().size(), 6u);
+  EXPECT_EQ(summary.parts[1].reconstruction.images().size(), 6u);
+  EXPECT_EQ(summary.parts[0].last_image, "view105.png");
+  EXPECT_EQ(summary.parts[1].first_image, "view106.png");
+  EXPECT_LT(MaxRotationErrorDeg(summary.parts[1].reconstruction, scene), 0.3);
+}
+
+TEST(ImageQueueSfmTest, RejectsBadInput) {
+  const SyntheticScene scene = MakeScene(ArcPoses(3, 6, 0), 1, 100, 4);
+  std::vector<SfmView> one = {scene.views[0]};
+  EXPECT_THROW(RunImageQueueSfm(TestCamera(), one, {}, {}), Error);
+  std::vector<SfmPairMatches> bad = {{0, 7, {}}};
+  EXPECT_THROW(RunImageQueueSfm(TestCamera(), scene.views, bad, {}), Error);
+  ImageQueueSfmOptions options;
+  options.queue_step = 20;  // larger than the queue
+  EXPECT_THROW(
+      RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options),
+      OptionError);
+  // Views without any matches: nothing to reconstruct, but no crash.
+  const ImageQueueSfmSummary summary =
+      RunImageQueueSfm(TestCamera(), scene.views, {}, {});
+  EXPECT_TRUE(summary.parts.empty());
+  EXPECT_EQ(summary.unregistered.size(), 3u);
+}
+
+}  // namespace
+}  // namespace ento3d

@@ -1,0 +1,104 @@
+#include "sfm/key_images.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "core/error.h"
+
+namespace ento3d {
+namespace {
+
+struct Flow {
+  double median_px = 0;  // in the tracking resolution
+  double tracked_fraction = 0;
+};
+
+Flow TrackCorners(const cv::Mat& from, const std::vector<cv::Point2f>& corners,
+                  const cv::Mat& to) {
+  Flow flow;
+  if (corners.empty()) return flow;
+  std::vector<cv::Point2f> moved;
+  std::vector<uchar> status;
+  std::vector<float> errors;
+  cv::calcOpticalFlowPyrLK(from, to, corners, moved, status, errors,
+                           cv::Size(21, 21), 3);
+  std::vector<double> lengths;
+  for (size_t i = 0; i < corners.size(); ++i)
+    if (status[i]) lengths.push_back(cv::norm(moved[i] - corners[i]));
+  flow.tracked_fraction = static_cast<double>(lengths.size()) / corners.size();
+  if (lengths.empty()) return flow;
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2,
+                   lengths.end());
+  flow.median_px = lengths[lengths.size() / 2];
+  return flow;
+}
+
+}  // namespace
+
+bool KeyImageOptions::Check(std::string* error) const {
+  if (!(min_flow_fraction >= 0 && min_flow_fraction < 1) ||
+      !(min_tracked_fraction >= 0 && min_tracked_fraction < 1)) {
+    *error = StrCat("key image flow fraction ", min_flow_fraction,
+                    " and tracked fraction ", min_tracked_fraction,
+                    " must be in [0, 1)");
+    return false;
+  }
+  if (corners < 10 || max_width < 64) {
+    *error = StrCat("key image corners ", corners, " must be >= 10 and width ",
+                    max_width, " >= 64");
+    return false;
+  }
+  return true;
+}
+
+KeyImageSelection SelectKeyImages(const std::vector<cv::Mat>& frames,
+                                  const KeyImageOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  KeyImageSelection selection;
+  if (frames.empty()) return selection;
+  const double scale =
+      std::min(1.0, static_cast<double>(options.max_width) / frames[0].cols);
+  std::vector<cv::Mat> small(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    Require(frames[i].type() == CV_8UC1 && frames[i].size() == frames[0].size(),
+            "key image selection needs grey frames of one size");
+    cv::resize(frames[i], small[i], cv::Size(), scale, scale, cv::INTER_AREA);
+  }
+  const double diagonal = std::hypot(small[0].cols, small[0].rows);
+  int key = 0;
+  selection.keys.push_back(0);
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(small[0], corners, options.corners, 0.01, 8);
+  int frame = 1;
+  while (frame < static_cast<int>(frames.size())) {
+    const Flow flow = TrackCorners(small[key], corners, small[frame]);
+    int next = -1;
+    if (flow.tracked_fraction < options.min_tracked_fraction) {
+      // Too little overlap: the previous frame (if it is not the key)
+      // bridges the gap; otherwise this one has to.
+      next = frame - 1 > key ? frame - 1 : frame;
+    } else if (flow.median_px >= options.min_flow_fraction * diagonal) {
+      next = frame;
+    }
+    if (next < 0) {
+      ++frame;
+      continue;
+    }
+    for (int skipped = key + 1; skipped < next; ++skipped)
+      selection.skipped.push_back(skipped);
+    key = next;
+    selection.keys.push_back(key);
+    cv::goodFeaturesToTrack(small[key], corners, options.corners, 0.01, 8);
+    frame = key + 1;
+  }
+  for (int skipped = key + 1; skipped < static_cast<int>(frames.size());
+       ++skipped)
+    selection.skipped.push_back(skipped);
+  return selection;
+}
+
+}  // namespace ento3d

@@ -1,0 +1,189 @@
+#include "sfm/sequence_sfm.h"
+
+#include <chrono>
+#include <functional>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/logging.h"
+#include "core/progress.h"
+
+namespace ento3d {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+size_t PixelHash(const cv::Mat& image) {
+  size_t hash = std::hash<int>()(image.rows * 31 + image.cols);
+  for (int r = 0; r < image.rows; ++r) {
+    const std::string_view row(reinterpret_cast<const char*>(image.ptr(r)),
+                               image.cols * image.elemSize());
+    hash ^= std::hash<std::string_view>()(row) + 0x9e3779b9 + (hash << 6) +
+            (hash >> 2);
+  }
+  return hash;
+}
+
+}  // namespace
+
+bool SequenceSfmOptions::Check(std::string* error) const {
+  if (!features.Check(error) || !matching.Check(error) ||
+      !verify.Check(error) || !sfm.Check(error) || !key_images.Check(error) ||
+      !pairs.Check(error))
+    return false;
+  if (!(focal_guess_factor > 0.1 && focal_guess_factor < 10)) {
+    *error = StrCat("focal guess factor ", focal_guess_factor,
+                    " must be in (0.1, 10)");
+    return false;
+  }
+  return true;
+}
+
+SequenceSfmSummary RunSequenceSfm(
+    const std::vector<std::filesystem::path>& images,
+    const std::filesystem::path& image_root, const Camera* camera,
+    const SequenceSfmOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  Require(images.size() >= 2, "structure from motion needs at least 2 images, ",
+          "got ", images.size(), "; put the sequence's photos in one folder");
+  SequenceSfmSummary summary;
+
+  // Load, check sizes, drop exact duplicates.
+  std::vector<cv::Mat> colour, gray;
+  std::vector<std::string> names;
+  std::map<size_t, std::string> seen;
+  for (const std::filesystem::path& path : images) {
+    cv::Mat image = ReadImage(path, ImageReadMode::kColor);
+    const std::string name =
+        path.lexically_relative(image_root).generic_string();
+    if (!colour.empty() && image.size() != colour.front().size()) {
+      throw Error(StrCat("images of different sizes: ", names.front(), " is ",
+                         colour.front().cols, "x", colour.front().rows, ", ",
+                         name, " is ", image.cols, "x", image.rows,
+                         "; one sequence needs one camera and one size "
+                         "(split the folder or resize the images)"));
+    }
+    const size_t hash = PixelHash(image);
+    auto [it, inserted] = seen.emplace(hash, name);
+    if (!inserted) {
+      LogWarning("skipping ", name, ": identical to ", it->second);
+      summary.duplicate_images.push_back(name);
+      continue;
+    }
+    cv::Mat g;
+    cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+    colour.push_back(image);
+    gray.push_back(g);
+    names.push_back(name);
+  }
+  Require(names.size() >= 2, "structure from motion needs at least 2 distinct ",
+          "images; after dropping ", summary.duplicate_images.size(),
+          " duplicates ", names.size(), " remain");
+
+  std::vector<int> keys;
+  if (options.select_key_images) {
+    const KeyImageSelection selection =
+        SelectKeyImages(gray, options.key_images);
+    keys = selection.keys;
+    for (const int s : selection.skipped)
+      summary.skipped_images.push_back(names[s]);
+  } else {
+    for (size_t i = 0; i < names.size(); ++i)
+      keys.push_back(static_cast<int>(i));
+  }
+  for (const int k : keys) summary.key_images.push_back(names[k]);
+
+  Camera start_camera;
+  if (camera) {
+    start_camera = *camera;
+    Require<OptionError>(start_camera.width == colour[0].cols &&
+                             start_camera.height == colour[0].rows,
+                         "the given camera is ", start_camera.width, "x",
+                         start_camera.height, " but the images are ",
+                         colour[0].cols, "x", colour[0].rows);
+  } else {
+    const double focal =
+        options.focal_guess_factor * std::max(colour[0].cols, colour[0].rows);
+    start_camera = Camera::FromFocalLength(CameraModelId::kSimpleRadial, focal,
+                                           colour[0].cols, colour[0].rows);
+  }
+  start_camera.camera_id = 1;
+  start_camera.CheckOrThrow("sfm camera");
+
+  // Features of the key images.
+  auto clock = std::chrono::steady_clock::now();
+  std::vector<ImageFeatures> features(keys.size());
+  std::vector<SfmView> views(keys.size());
+  {
+    Progress progress("sfm features", static_cast<long>(keys.size()));
+    for (size_t i = 0; i < keys.size(); ++i) {
+      features[i] = DetectFeatures(gray[keys[i]], options.features);
+      SfmView& view = views[i];
+      view.name = names[keys[i]];
+      float smallest = HUGE_VALF;
+      for (const cv::KeyPoint& kp : features[i].keypoints)
+        smallest = std::min(smallest, kp.size);
+      for (const cv::KeyPoint& kp : features[i].keypoints) {
+        // OpenCV's pixel centres are at integers, COLMAP's at +0.5.
+        view.keypoints.emplace_back(kp.pt.x + 0.5, kp.pt.y + 0.5);
+        view.scales.push_back(kp.size / smallest);
+        const cv::Vec3b bgr = colour[keys[i]].at<cv::Vec3b>(
+            std::clamp(static_cast<int>(kp.pt.y), 0, colour[0].rows - 1),
+            std::clamp(static_cast<int>(kp.pt.x), 0, colour[0].cols - 1));
+        view.colors.emplace_back(bgr[2], bgr[1], bgr[0]);
+      }
+      summary.features += static_cast<long>(view.keypoints.size());
+      progress.Advance();
+    }
+  }
+  summary.feature_seconds = Seconds(clock);
+
+  // Match nearby key images (and, for rings, the ends with each other).
+  clock = std::chrono::steady_clock::now();
+  const std::vector<std::pair<int, int>> pair_list =
+      SelectPairs(features, options.pairs);
+  const int n = static_cast<int>(keys.size());
+  std::vector<std::vector<Eigen::Vector2d>> normalised(n);
+  for (int i = 0; i < n; ++i)
+    for (const Eigen::Vector2d& xy : views[i].keypoints)
+      normalised[i].push_back(start_camera.CamFromImg(xy));
+  std::vector<SfmPairMatches> pairs;
+  {
+    Progress progress("sfm matching", static_cast<long>(pair_list.size()));
+    for (const auto& [a, b] : pair_list) {
+      const auto matches = MatchDescriptors(
+          features[a].descriptors, features[b].descriptors, options.matching);
+      const VerifiedPair verified =
+          options.verify.model == VerificationModel::kEssential
+              ? VerifyMatches(normalised[a], normalised[b], matches,
+                              start_camera.MeanFocalLength(), options.verify)
+              : VerifyMatches(views[a].keypoints, views[b].keypoints, matches,
+                              start_camera.MeanFocalLength(), options.verify);
+      ++summary.tried_pairs;
+      LogDebug("sfm: pair ", views[a].name, " ", views[b].name, ": ",
+               matches.size(), " matches, ", verified.inliers.size(),
+               " inliers");
+      if (verified.verified) {
+        ++summary.verified_pairs;
+        summary.verified_matches += static_cast<long>(verified.inliers.size());
+        pairs.push_back({a, b, verified.inliers});
+      }
+      progress.Advance();
+    }
+  }
+  summary.matching_seconds = Seconds(clock);
+
+  clock = std::chrono::steady_clock::now();
+  summary.sfm = RunImageQueueSfm(start_camera, views, pairs, options.sfm);
+  summary.sfm_seconds = Seconds(clock);
+  return summary;
+}
+
+}  // namespace ento3d

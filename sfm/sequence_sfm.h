@@ -1,0 +1,58 @@
+// Structure from motion of an image sequence from its files: checks the
+// input, selects key images, detects and matches features between nearby
+// key images, verifies the matches and runs the image-queue SfM.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "sfm/feature_detection.h"
+#include "sfm/feature_matching.h"
+#include "sfm/image_queue_sfm.h"
+#include "sfm/key_images.h"
+#include "sfm/pair_selection.h"
+
+namespace ento3d {
+
+struct SequenceSfmOptions {
+  FeatureOptions features;   // detector and descriptors
+  MatchOptions matching;     // ratio test, mutual check
+  VerifyOptions verify;      // E / F RANSAC
+  ImageQueueSfmOptions sfm;  // queue, registration, adjustment
+  KeyImageOptions key_images;
+  // Select key images first (for dense video-like sequences).
+  bool select_key_images = false;
+  // Which key image pairs are matched.
+  PairSelectionOptions pairs;
+  // Focal length guess in pixels when `camera` is not given: this factor
+  // times the larger image side.
+  double focal_guess_factor = 1.2;
+  bool Check(std::string* error) const;
+};
+
+struct SequenceSfmSummary {
+  ImageQueueSfmSummary sfm;
+  std::vector<std::string> key_images;
+  std::vector<std::string> skipped_images;    // not key images
+  std::vector<std::string> duplicate_images;  // identical to an earlier one
+  long features = 0;                          // detected over all key images
+  long verified_matches = 0;                  // over all pairs
+  int verified_pairs = 0;
+  int tried_pairs = 0;
+  double feature_seconds = 0, matching_seconds = 0, sfm_seconds = 0;
+};
+
+// `images` are the files in sequence order; names in the result are their
+// paths relative to `image_root`. `camera` (model and parameters, any id)
+// is the starting intrinsics; when null a SIMPLE_RADIAL camera with the
+// guessed focal length is used. Throws Error naming the files when there
+// are fewer than 2 images, or they differ in size, or (after dropping
+// duplicates) fewer than 2 remain.
+SequenceSfmSummary RunSequenceSfm(
+    const std::vector<std::filesystem::path>& images,
+    const std::filesystem::path& image_root, const Camera* camera,
+    const SequenceSfmOptions& options);
+
+}  // namespace ento3d
