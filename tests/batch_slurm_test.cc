@@ -1,0 +1,118 @@
+// End to end through a real Slurm: a small collection of synthetic specimens
+// (one already done, one broken) submitted with `ento3d batch submit`, waited
+// for, checked with `ento3d batch status`, then resubmitted after the broken
+// one is fixed. scripts/test starts a single-node cluster (scripts/
+// slurm-local) and exports SLURM_CONF; without one this test fails and says
+// why, because a skipped cluster test would hide a broken batch feature.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/subprocess.h"
+#include "core/test_util.h"
+#include "tests/cli_runner.h"
+
+namespace ento3d {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunEnto3d;
+
+// The tasks only stack and mask: enough to exercise the scheduler, the
+// per-task logs and the up-to-date checks in seconds.
+const std::vector<std::string> kRunArgs = {"--until", "mask"};
+
+std::vector<std::string> SubmitArgs(const fs::path& collection) {
+  std::vector<std::string> args = {
+      "batch", "submit", collection.string(), "--cpus",        "1", "--mem-gb",
+      "1",     "--time", "00:10:00",          "--max-running", "2"};
+  for (const std::string& a : kRunArgs) {
+    args.push_back("--run-arg");
+    args.push_back(a);
+  }
+  return args;
+}
+
+// Waits until `batch status` shows nothing pending or running.
+testing::CliResult WaitForCollection(const fs::path& collection) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::minutes(8);
+  for (;;) {
+    testing::CliResult status =
+        RunEnto3d({"batch", "status", collection.string()});
+    const bool active =
+        status.out.find(" 0 pending or running") == std::string::npos;
+    if (!active || std::chrono::steady_clock::now() > deadline) return status;
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+}
+
+void RequireCluster() {
+  const char* failure = std::getenv("ENTO3D_SLURM_ERROR");
+  ASSERT_EQ(failure, nullptr) << failure;
+  ASSERT_NE(std::getenv("SLURM_CONF"), nullptr)
+      << "SLURM_CONF is not set: no Slurm cluster to test against. "
+         "scripts/test starts one with scripts/slurm-local; by hand: "
+         "eval \"$(scripts/slurm-local start /tmp/ento3d-slurm)\"";
+  const SubprocessResult sinfo = RunSubprocess({"sinfo", "--noheader"});
+  ASSERT_TRUE(sinfo.ok()) << "sinfo failed: " << sinfo.output;
+}
+
+TEST(BatchSlurm, CollectionThroughJobArraysThenOnlyTheFailedOneAgain) {
+  RequireCluster();
+  const fs::path collection = testing::FreshTempDir("batch_slurm") / "insects";
+  for (const char* name : {"ant", "bee", "broken", "done"}) {
+    const testing::CliResult synth = RunEnto3d(
+        {"synth", "--out", (collection / name).string(), "--views", "3x4",
+         "--width", "160", "--height", "120", "--slices", "3"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  }
+  const fs::path broken_rig = collection / "broken" / "rig.yaml";
+  const std::string good_rig = ReadFileToString(broken_rig);
+  WriteFileAtomically(broken_rig, "camera: [unclosed\n");
+  std::vector<std::string> run_done = {"run", (collection / "done").string()};
+  run_done.insert(run_done.end(), kRunArgs.begin(), kRunArgs.end());
+  const testing::CliResult done = RunEnto3d(run_done);
+  ASSERT_EQ(done.exit_code, 0) << done.err;
+
+  // First submission: everything but the finished specimen.
+  const testing::CliResult submit = RunEnto3d(SubmitArgs(collection));
+  ASSERT_EQ(submit.exit_code, 0) << submit.out << submit.err;
+  EXPECT_NE(submit.out.find("3 to submit, 1 up to date"), std::string::npos)
+      << submit.out;
+
+  const testing::CliResult status = WaitForCollection(collection);
+  EXPECT_NE(status.exit_code, 0) << "status must fail while one failed";
+  EXPECT_NE(status.out.find("3 done, 0 pending or running, 1 failed"),
+            std::string::npos)
+      << status.out << status.err;
+  EXPECT_NE(status.out.find("rig.yaml"), std::string::npos)
+      << "the failed row should quote the error naming rig.yaml:\n"
+      << status.out;
+  for (const char* name : {"ant", "bee"}) {
+    EXPECT_TRUE(fs::exists(collection / name / "masks")) << name;
+    bool has_task_log = false;
+    for (const auto& e : fs::directory_iterator(collection / name / "logs"))
+      has_task_log |= e.path().filename().string().rfind("slurm-", 0) == 0;
+    EXPECT_TRUE(has_task_log) << name << " has no logs/slurm-*.log";
+  }
+
+  // Fix the broken one: the resubmission runs it alone.
+  WriteFileAtomically(broken_rig, good_rig);
+  const testing::CliResult again = RunEnto3d(SubmitArgs(collection));
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_NE(again.out.find("1 to submit, 3 up to date"), std::string::npos)
+      << again.out;
+  EXPECT_NE(again.out.find("submit  broken"), std::string::npos) << again.out;
+  const testing::CliResult final_status = WaitForCollection(collection);
+  EXPECT_EQ(final_status.exit_code, 0) << final_status.out << final_status.err;
+  EXPECT_NE(final_status.out.find("4 done"), std::string::npos)
+      << final_status.out;
+}
+
+}  // namespace
+}  // namespace ento3d
