@@ -15,5 +15,17 @@ void AddColmapCommands(CLI::App& app);
 void AddDensifyCommand(CLI::App& app);
 void AddMeshCommands(CLI::App& app);
 void AddStackingCommands(CLI::App& app);
+void AddRefineCommand(CLI::App& app);
+void AddBatchCommands(CLI::App& app);
+void AddAcquireCommand(CLI::App& app);
+void AddRunCommands(CLI::App& app);     // run, config
+void AddReportCommands(CLI::App& app);  // report, view
+void AddSfmCommand(CLI::App& app);
+
+// Thrown by a command to end with this exit status and no message (e.g.
+// `ento3d run --check`: 3 when work remains).
+struct ExitStatus {
+  int code = 0;
+};
 
 }  // namespace ento3d::cli

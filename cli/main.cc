@@ -33,6 +33,12 @@ int main(int argc, char** argv) {
   ento3d::cli::AddDensifyCommand(app);
   ento3d::cli::AddMeshCommands(app);
   ento3d::cli::AddStackingCommands(app);
+  ento3d::cli::AddRefineCommand(app);
+  ento3d::cli::AddBatchCommands(app);
+  ento3d::cli::AddAcquireCommand(app);
+  ento3d::cli::AddRunCommands(app);
+  ento3d::cli::AddReportCommands(app);
+  ento3d::cli::AddSfmCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,6 +50,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
+  } catch (const ento3d::cli::ExitStatus& e) {
+    return e.code;
   } catch (const ento3d::Error& e) {
     std::fprintf(stderr, "ento3d: error: %s\n", e.what());
     return kExitBadInput;

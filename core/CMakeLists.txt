@@ -8,6 +8,7 @@ add_library(ento3d_core
   camera_models.cc
   image_io.cc
   logging.cc
+  mesh_topology.cc
   ply_io.cc
   point_cloud.cc
   progress.cc
@@ -15,6 +16,7 @@ add_library(ento3d_core
   rig_config_io.cc
   rig_model.cc
   rigid3.cc
+  subprocess.cc
 )
 target_include_directories(ento3d_core PUBLIC
   ${PROJECT_SOURCE_DIR}
@@ -24,6 +26,6 @@ target_link_libraries(ento3d_core
   PRIVATE yaml-cpp)
 
 foreach(name atomic_file camera_models progress reconstruction rig_config
-             rig_model rigid3 ply_io image_io point_cloud)
+             rig_model rigid3 ply_io image_io point_cloud subprocess mesh_topology)
   ento3d_add_test(core ${name} SOURCES ${name}_test.cc LIBS ento3d_core)
 endforeach()

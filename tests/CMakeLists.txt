@@ -1,4 +1,34 @@
 # Cross-module and end-to-end tests: they run the ento3d executable.
-ento3d_add_test(tests cli_bad_input SOURCES cli_bad_input_test.cc cli_runner.cc LIBS ento3d_core)
-target_compile_definitions(tests_cli_bad_input_test PRIVATE ENTO3D_BINARY="$<TARGET_FILE:ento3d>")
-add_dependencies(tests_cli_bad_input_test ento3d)
+
+# ento3d_add_cli_test(NAME SOURCES... [LIBS ...] [LABELS ...]): a test that
+# runs ento3d (ENTO3D_BINARY) through cli_runner.
+function(ento3d_add_cli_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  ento3d_add_test(tests ${name} SOURCES ${ARG_SOURCES} cli_runner.cc
+                  LIBS ento3d_core ${ARG_LIBS})
+  target_compile_definitions(tests_${name}_test PRIVATE
+      ENTO3D_BINARY="$<TARGET_FILE:ento3d>")
+  add_dependencies(tests_${name}_test ento3d)
+  if(ARG_LABELS)
+    set_tests_properties(tests/${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+endfunction()
+
+# Label "pipeline": tests that run whole pipelines several times over. The
+# sanitizer pass of scripts/test leaves them out (ten times slower there;
+# the unit tests under them run sanitized); the Release pass runs them all.
+ento3d_add_cli_test(cli_bad_input SOURCES cli_bad_input_test.cc)
+ento3d_add_cli_test(cli_mesh_bad_input SOURCES cli_mesh_bad_input_test.cc)
+# `ento3d synth` -> `stack` -> `mask` on a small synthetic folder, bad views included.
+ento3d_add_cli_test(cli_stack_mask SOURCES cli_stack_mask_test.cc)
+# `ento3d run` killed during each step resumes to the same outputs.
+ento3d_add_cli_test(run_resume SOURCES run_resume_test.cc LABELS pipeline)
+# `ento3d refine` with the real colmap on a tiny synthetic specimen.
+ento3d_add_cli_test(refine_end_to_end SOURCES refine_end_to_end_test.cc
+                    LIBS ento3d_colmap_bridge ento3d_synth LABELS pipeline)
+# `ento3d acquire --simulate` (GRBL emulator, rendered camera) feeding `ento3d stack`.
+ento3d_add_cli_test(acquire_simulated SOURCES acquire_simulated_test.cc
+                    LIBS nlohmann_json::nlohmann_json LABELS pipeline)
+# A collection through a real single-node Slurm (scripts/test starts one).
+ento3d_add_cli_test(batch_slurm SOURCES batch_slurm_test.cc
+                    LABELS "pipeline;slurm")
