@@ -31,15 +31,6 @@ fs::path FindWithExtension(const fs::path& dir, const std::string& stem,
   return fs::path();
 }
 
-std::string ListNames(const std::vector<std::string>& names) {
-  std::string list;
-  for (size_t i = 0; i < names.size() && i < 8; ++i) {
-    list += (i > 0 ? ", " : "") + names[i];
-  }
-  if (names.size() > 8) list += StrCat(", ... (", names.size(), " in all)");
-  return list;
-}
-
 // Refuses an output folder whose images/ or masks/ would be (or lead into)
 // the specimen's own folders: writing there would replace the originals.
 void CheckSeparate(const fs::path& output_sub, const fs::path& input_sub) {

@@ -23,14 +23,6 @@ namespace {
 std::string Flag(bool value) { return value ? "1" : "0"; }
 std::string Num(double value) { return StrCat(value); }
 
-std::string ListNames(const std::vector<std::string>& names) {
-  std::string list;
-  for (size_t i = 0; i < names.size() && i < 8; ++i)
-    list += (i > 0 ? ", " : "") + names[i];
-  if (names.size() > 8) list += StrCat(", ... (", names.size(), " in all)");
-  return list;
-}
-
 std::string Stem(const std::string& name) {
   return fs::path(name).stem().string();
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ento3d {
 
@@ -52,6 +53,18 @@ std::string StrCat(const Args&... args) {
 
 // Throws ErrorType(StrCat(args...)) unless condition holds. Unlike assert it
 // is active in every build type.
+// Up to `max_names` names joined with ", " and the total when there are more
+// ("a, b, ... (12 in all)"), for messages that name views or files.
+inline std::string ListNames(const std::vector<std::string>& names,
+                             size_t max_names = 8) {
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < max_names; ++i)
+    list += (i > 0 ? ", " : "") + names[i];
+  if (names.size() > max_names)
+    list += StrCat(", ... (", names.size(), " in all)");
+  return list;
+}
+
 template <typename ErrorType = Error, typename... Args>
 void Require(bool condition, const Args&... args) {
   if (!condition) throw ErrorType(StrCat(args...));

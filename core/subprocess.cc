@@ -185,7 +185,14 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv,
 fs::path CurrentExecutable() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  Require<FileError>(!ec, "cannot read /proc/self/exe (", ec.message(), ")");
+  Require<FileError>(!ec, "/proc/self/exe: cannot find the running ento3d (",
+                     ec.message(), ")");
+  // Rebuilt while running: the new file at the same path is the one to run.
+  const std::string deleted = " (deleted)";
+  const std::string path = self.string();
+  if (path.size() > deleted.size() &&
+      path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0)
+    return path.substr(0, path.size() - deleted.size());
   return self;
 }
 

@@ -74,18 +74,4 @@ ChildResult RunChild(const std::vector<std::string>& argv,
   return result;
 }
 
-fs::path SelfExecutable() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  Require<FileError>(!ec, "/proc/self/exe: cannot find the running ento3d (",
-                     ec.message(), ")");
-  // Rebuilt while running: the new file at the same path is the one to run.
-  const std::string deleted = " (deleted)";
-  const std::string path = self.string();
-  if (path.size() > deleted.size() &&
-      path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0)
-    return path.substr(0, path.size() - deleted.size());
-  return self;
-}
-
 }  // namespace ento3d

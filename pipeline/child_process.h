@@ -25,7 +25,4 @@ ChildResult RunChild(const std::vector<std::string>& argv,
                      const std::function<void(int pid)>& poll,
                      double poll_seconds = 0.25);
 
-// The running executable (/proc/self/exe), to re-exec ento3d for a step.
-std::filesystem::path SelfExecutable();
-
 }  // namespace ento3d

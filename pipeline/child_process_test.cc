@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
+#include "core/subprocess.h"
 #include "core/test_util.h"
 
 namespace ento3d {
@@ -45,8 +46,8 @@ TEST(ChildProcess, AMissingProgramFailsWithStatus127) {
 }
 
 TEST(ChildProcess, FindsItsOwnExecutable) {
-  EXPECT_TRUE(SelfExecutable().is_absolute());
-  EXPECT_NE(SelfExecutable().filename().string().find("child_process"),
+  EXPECT_TRUE(CurrentExecutable().is_absolute());
+  EXPECT_NE(CurrentExecutable().filename().string().find("child_process"),
             std::string::npos);
 }
 

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/rig_config_io.h"
+#include "core/subprocess.h"
 #include "core/version.h"
 #include "pipeline/child_process.h"
 #include "pipeline/step_progress.h"
@@ -195,7 +196,7 @@ RunSummary RunPipeline(const fs::path& folder, const PipelineConfig& config,
     rig_digest =
         TextDigest(RigConfigToYaml(LoadRigConfig(folder / "rig.yaml")));
   const fs::path executable = options.executable.empty()
-                                  ? SelfExecutable()
+                                  ? CurrentExecutable()
                                   : fs::path(options.executable);
   const bool force_all = std::count(options.force.begin(), options.force.end(),
                                     std::string("all")) > 0;
