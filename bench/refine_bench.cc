@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
     const Reconstruction truth = ReadPosesJson(folder / "truth/poses.json");
     std::vector<Row> rows;
 
-    Row priors{"priors"};
+    Row priors;
+    priors.name = "priors";
     Score(RigModel(nominal).MakeReconstruction(0), truth, &priors);
     rows.push_back(priors);
 
@@ -155,15 +156,18 @@ int main(int argc, char** argv) {
     RigBundleAdjustmentSummary rig_summary;
     auto variant = [&](const std::string& name, ColmapRefineOptions options,
                        const std::string& adjust) {
-      Row row{name};
+      Row row;
+      row.name = name;
       for (int run = 0; run < runs; ++run) {
         double solve = 0;
         ReconstructionAdjuster adjuster;
         auto current = std::make_shared<RigConfig>(nominal);
         if (adjust == "rig") {
-          adjuster = [&, current](int, Reconstruction* r) {
-            rig_summary = RigBundleAdjust(RigModel(*current),
-                                          RigBundleAdjustmentOptions{}, r);
+          adjuster = [&, current](int round, Reconstruction* r) {
+            RigBundleAdjustmentOptions rig_options;
+            rig_options.compute_covariance = round == options.rounds - 1;
+            rig_summary = RigBundleAdjust(RigModel(*current), rig_options, r,
+                                          &nominal.geometry);
             current->geometry = rig_summary.geometry;
             solve += rig_summary.report.solve_seconds;
             return rig_summary.FullReport();
@@ -200,7 +204,8 @@ int main(int argc, char** argv) {
     variant("colmap-1", naive, "");
     variant("colmap-3", base, "");
     if (!skip_mapper) {
-      Row row{"mapper"};
+      Row row;
+      row.name = "mapper";
       try {
         ColmapRefineSummary s;
         const auto t0 = std::chrono::steady_clock::now();

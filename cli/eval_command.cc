@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "colmap_bridge/model_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/ply_io.h"
@@ -166,9 +167,16 @@ void RunPoses(const PosesArgs& args) {
   const TruthPaths truth = ResolveTruth(args.truth);
   fs::path estimate_path(args.estimate);
   std::error_code ec;
-  if (fs::is_directory(estimate_path, ec)) estimate_path /= "poses.json";
+  // A COLMAP model folder (what `ento3d refine` and `ento3d sfm` write) is
+  // read as it is; any other folder must hold a poses.json.
+  const bool is_model = IsModelFolder(estimate_path);
+  if (!is_model && fs::is_directory(estimate_path, ec)) {
+    estimate_path /= "poses.json";
+  }
   const Reconstruction estimate =
-      ReadPosesJson(RequireFile(estimate_path, "the estimated poses"));
+      is_model
+          ? ReadModel(estimate_path)
+          : ReadPosesJson(RequireFile(estimate_path, "the estimated poses"));
   const fs::path truth_poses = RequireFile(
       truth.dir / "poses.json", "the true poses from `ento3d synth`");
   const Reconstruction true_poses = ReadPosesJson(truth_poses);
@@ -259,7 +267,8 @@ void AddPoses(CLI::App* eval) {
       "Rotation, camera-centre and reprojection errors of estimated poses "
       "against the true ones (images matched by name)");
   cmd->add_option("estimate", args->estimate,
-                  "Estimated poses: a poses.json as `ento3d synth` writes, or "
+                  "Estimated poses: a COLMAP model folder (sparse/), a "
+                  "poses.json as `ento3d synth` writes, or "
                   "a folder holding one")
       ->required();
   cmd->add_option("--truth", args->truth,

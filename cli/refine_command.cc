@@ -34,12 +34,19 @@ struct RefineCommandOptions {
 
 // The rig-model adjustment as a round of the colmap pipeline; each round
 // starts from the previous round's estimate.
+// The standard deviations are computed in the last round only (the
+// covariance costs more than the solve on a full rig).
 ReconstructionAdjuster RigAdjuster(const RigConfig& nominal,
                                    const RigBundleAdjustmentOptions& options,
+                                   int rounds,
                                    RigBundleAdjustmentSummary* last) {
   auto current = std::make_shared<RigConfig>(nominal);
-  return [=](int, Reconstruction* reconstruction) {
-    *last = RigBundleAdjust(RigModel(*current), options, reconstruction);
+  return [=](int round, Reconstruction* reconstruction) {
+    RigBundleAdjustmentOptions round_options = options;
+    round_options.compute_covariance =
+        options.compute_covariance && round == rounds - 1;
+    *last = RigBundleAdjust(RigModel(*current), round_options, reconstruction,
+                            &nominal.geometry);
     current->geometry = last->geometry;
     last->initial_geometry = nominal.geometry;
     return last->FullReport();
@@ -71,7 +78,8 @@ void RunRefine(RefineCommandOptions options) {
   ReconstructionAdjuster adjuster;
   RigBundleAdjustmentSummary rig_summary;
   if (options.refiner == "rig") {
-    adjuster = RigAdjuster(rig, options.rig, &rig_summary);
+    adjuster =
+        RigAdjuster(rig, options.rig, options.colmap.rounds, &rig_summary);
   } else if (options.refiner == "prior") {
     adjuster = PriorAdjuster(folder / "colmap" / "sparse" / "0", options.prior);
   }

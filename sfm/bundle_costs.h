@@ -3,6 +3,11 @@
 // rig's prediction. Templated on the camera model (core/camera_models.h).
 #pragma once
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <ceres/cost_function.h>
 #include <ceres/rotation.h>
 
 #include <Eigen/Core>
@@ -143,6 +148,31 @@ struct CorrectionPriorCost {
     return true;
   }
   double rotation_sigma_rad, position_sigma;
+};
+
+// A diagonal Gaussian prior on a whole parameter block: residual k is
+// (x_k - prior_k) * weight_k; weight 0 leaves a parameter free of it.
+class DiagonalPriorCost : public ceres::CostFunction {
+ public:
+  DiagonalPriorCost(std::vector<double> prior, std::vector<double> weight)
+      : prior_(std::move(prior)), weight_(std::move(weight)) {
+    set_num_residuals(static_cast<int>(prior_.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(prior_.size()));
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const size_t n = prior_.size();
+    for (size_t k = 0; k < n; ++k)
+      residuals[k] = (parameters[0][k] - prior_[k]) * weight_[k];
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      std::fill(jacobians[0], jacobians[0] + n * n, 0.0);
+      for (size_t k = 0; k < n; ++k) jacobians[0][k * n + k] = weight_[k];
+    }
+    return true;
+  }
+
+ private:
+  std::vector<double> prior_, weight_;
 };
 
 }  // namespace ento3d

@@ -50,6 +50,19 @@ Rigid3 CorrectedPose(const Rigid3& rig_pose, const Correction& c) {
   return Rigid3(r, Eigen::Vector3d(c[3], c[4], c[5])) * rig_pose;
 }
 
+// The weight (1 / sigma) of the prior on each packed geometry parameter.
+std::vector<double> GeometryPriorWeights(const RigBundleAdjustmentOptions& o) {
+  auto weight = [](double sigma) { return sigma > 0 ? 1.0 / sigma : 0.0; };
+  std::vector<double> w(kNumRigGeometryParams, weight(o.prior_sigma_deg));
+  for (int i :
+       {kRigDistance, kRigPanAxisOffsetX, kRigPanAxisOffsetY,
+        kRigPanAxisOffsetZ, kRigCameraOffsetX, kRigCameraOffsetY, kRigRailStep})
+    w[i] = weight(o.prior_sigma_mm);
+  for (int i : {kRigTiltScale, kRigPanScale})
+    w[i] = weight(o.prior_sigma_scale);
+  return w;
+}
+
 }  // namespace
 
 bool RigBundleAdjustmentOptions::Check(std::string* error) const {
@@ -71,12 +84,19 @@ bool RigBundleAdjustmentOptions::Check(std::string* error) const {
         "both 0 = off)";
     return false;
   }
+  if (prior_sigma_deg < 0 || prior_sigma_mm < 0 || prior_sigma_scale < 0 ||
+      prior_sigma_focal < 0) {
+    *error =
+        "RigBundleAdjustmentOptions: prior sigmas must be positive (or 0 = "
+        "no prior)";
+    return false;
+  }
   return true;
 }
 
 RigBundleAdjustmentSummary RigBundleAdjust(
     const RigModel& rig, const RigBundleAdjustmentOptions& options,
-    Reconstruction* reconstruction) {
+    Reconstruction* reconstruction, const RigGeometry* prior_geometry) {
   std::string error;
   if (!options.Check(&error)) throw OptionError(error);
   Require(reconstruction->cameras().size() == 1,
@@ -174,6 +194,24 @@ RigBundleAdjustmentSummary RigBundleAdjust(
                 options.per_view_rotation_sigma_deg * kDegToRad,
                 options.per_view_position_sigma_mm)),
         nullptr, c.data());
+  }
+  // Weak priors on the rig parameters and the focal length (see options).
+  const auto prior = PackRigGeometry(
+      prior_geometry != nullptr ? *prior_geometry : rig.config().geometry);
+  problem.AddResidualBlock(
+      new DiagonalPriorCost(std::vector<double>(prior.begin(), prior.end()),
+                            GeometryPriorWeights(options)),
+      nullptr, geometry.data());
+  const std::vector<double> nominal_camera = rig.MakeCamera().params;
+  if (options.prior_sigma_focal > 0 && options.refine_focal_length &&
+      nominal_camera.size() == camera.params.size()) {
+    std::vector<double> weight(camera.params.size(), 0.0);
+    VisitCameraModel(camera.model_id, [&](auto m) {
+      for (int i : decltype(m)::kFocalIndices)
+        weight[i] = 1.0 / (options.prior_sigma_focal * nominal_camera[i]);
+    });
+    problem.AddResidualBlock(new DiagonalPriorCost(nominal_camera, weight),
+                             nullptr, camera.params.data());
   }
   const std::vector<int> fixed_geometry = FixedGeometry(options);
   HoldParameters(&problem, geometry.data(), kNumRigGeometryParams,

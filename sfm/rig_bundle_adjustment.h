@@ -36,6 +36,16 @@ struct RigBundleAdjustmentOptions {
   bool refine_focal_length = true;
   bool refine_principal_point = false;
   bool refine_extra_params = false;  // distortion
+  // Weak Gaussian priors on the estimated rig parameters and focal length,
+  // centred on rig.yaml's values (0 disables one). The rig is machined to
+  // about these tolerances; the priors only decide the directions the
+  // images cannot (on few or weak tracks, a pan-axis offset and a camera
+  // rotation can trade against each other by centimetres), and are far too
+  // loose to bias what the images do determine.
+  double prior_sigma_deg = 1.0;     // axis tilts, rotations, zero offsets
+  double prior_sigma_mm = 1.0;      // axis and camera offsets, distance
+  double prior_sigma_scale = 0.01;  // tilt and pan scales
+  double prior_sigma_focal = 0.05;  // a fraction of the focal length
   // A small free correction per view, held near zero by these sigmas
   // (0 disables it): absorbs what the rig model does not describe.
   double per_view_rotation_sigma_deg = 0.0;
@@ -78,10 +88,14 @@ struct RigBundleAdjustmentSummary {
 // must share one) and every image's pose, which becomes the rig pose of the
 // view its name names ("t1_p05.png" -> tilt 1, pan 5). `rig` gives the
 // starting parameters and the view plan. Images that are not rig views or
-// have no observations are excluded (listed in the summary). Throws Error
-// for bad options or when nothing can be adjusted.
+// have no observations are excluded (listed in the summary). The priors
+// on the parameters are centred on `prior_geometry` (the nominal rig, when
+// `rig` starts from an earlier round's estimate; null = `rig`'s own) and on
+// the focal length of `rig`'s camera. Throws Error for bad options or when
+// nothing can be adjusted.
 RigBundleAdjustmentSummary RigBundleAdjust(
     const RigModel& rig, const RigBundleAdjustmentOptions& options,
-    Reconstruction* reconstruction);
+    Reconstruction* reconstruction,
+    const RigGeometry* prior_geometry = nullptr);
 
 }  // namespace ento3d

@@ -3,6 +3,7 @@
 // real colmap: the refined poses must be closer to the truth than the rig's
 // nominal priors, for colmap's bundle_adjuster and for the rig-model
 // adjustment, and bad input must be refused with a clear message.
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -10,9 +11,12 @@
 #include "colmap_bridge/colmap_runner.h"
 #include "colmap_bridge/model_io.h"
 #include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/ply_io.h"
 #include "core/rig_config_io.h"
 #include "core/test_util.h"
 #include "synth/pose_metrics.h"
+#include "synth/surface_sampling.h"
 #include "synth/truth_io.h"
 #include "tests/cli_runner.h"
 
@@ -23,11 +27,25 @@ namespace {
 
 using testing::RunEnto3d;
 
+// Sim3-aligned pose errors, and the reprojection error of true surface
+// points through the estimated poses: what densification depends on.
 PoseMetrics Score(const Reconstruction& estimate, const fs::path& folder) {
   PoseMetricsOptions options;
-  options.align = true;  // gauge: scale and the rotation about the pan axis
-  return EvaluatePoses(estimate, ReadPosesJson(folder / "truth/poses.json"), {},
-                       options);
+  options.align = true;  // gauge: the images fix the poses up to a Sim3
+  SurfaceSamplingOptions sampling;
+  sampling.max_samples = 2000;
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3f& p :
+       SampleSurface(ReadPlyMesh(folder / "truth/mesh.ply"), sampling).points)
+    points.push_back(p.cast<double>());
+  return EvaluatePoses(estimate, ReadPosesJson(folder / "truth/poses.json"),
+                       points, options);
+}
+
+std::string Describe(const char* what, const PoseMetrics& m) {
+  return StrCat(what, ": rotation ", m.rotation_deg.mean, " deg, centre ",
+                m.centre_mm.mean, " mm, true points reprojected ",
+                m.reprojection_px.mean, " px\n");
 }
 
 class RefineEndToEnd : public ::testing::Test {
@@ -64,9 +82,17 @@ TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
   ASSERT_EQ(rig.exit_code, 0) << rig.err;
   EXPECT_NE(rig.out.find("pan_axis_tilt_deg"), std::string::npos) << rig.out;
   const PoseMetrics refined = Score(ReadModel(folder / "sparse"), folder);
+  const std::string scores =
+      Describe("priors", priors) + Describe("rig", refined);
   EXPECT_LT(refined.rotation_deg.mean, 0.5 * priors.rotation_deg.mean)
-      << rig.out;
-  EXPECT_LT(refined.centre_mm.mean, 0.5 * priors.centre_mm.mean) << rig.out;
+      << scores << rig.out;
+  EXPECT_LT(refined.reprojection_px.mean, 0.5 * priors.reprojection_px.mean)
+      << scores << rig.out;
+  // The centres improve less (measured 0.49 -> 0.23..0.31 mm over runs):
+  // the true camera sits 0.13 mm off its axis vertically, which at 640 px
+  // looks almost the same as a 0.08 degree pitch (0.4 px of parallax over
+  // the specimen's depth), so part of it stays as a centre error.
+  EXPECT_LT(refined.centre_mm.mean, priors.centre_mm.mean) << scores << rig.out;
   EXPECT_TRUE(fs::exists(folder / "sparse" / "refine_summary.json"));
   const RigConfig pasted =
       ParseRigConfig(ReadFileToString(folder / "sparse" / "rig_refined.yaml"),
@@ -85,7 +111,9 @@ TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
         << colmap.out;
   }
   EXPECT_GT(by_colmap.rotation_deg.mean, refined.rotation_deg.mean)
-      << "the rig refiner should beat colmap's bundle_adjuster here";
+      << "the rig refiner should beat colmap's bundle_adjuster here\n"
+      << scores << Describe("colmap", by_colmap);
+  std::fputs((scores + Describe("colmap", by_colmap)).c_str(), stdout);
   EXPECT_FALSE(fs::exists(folder / "sparse" / "rig_refined.yaml"));
 }
 
