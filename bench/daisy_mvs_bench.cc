@@ -23,22 +23,21 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "bench/bench_util.h"
 #include "core/image_io.h"
 #include "core/ply_io.h"
 #include "daisy_mvs/daisy_mvs.h"
 #include "synth/cloud_metrics.h"
 #include "synth/truth_io.h"
 
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
 namespace fs = std::filesystem;
 using namespace ento3d;
 
 namespace {
-
-double PeakRssGb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1e6;  // kilobytes on Linux
-}
 
 // The views of a synthetic folder with its true poses and masks.
 std::vector<MvsView> LoadSynthViews(const fs::path& folder) {
@@ -98,12 +97,12 @@ int main(int argc, char** argv) {
   }
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
-    // The paper's R = 15 px is for 2736 px wide images; the same radius on
-    // the specimen keeps the window's depth bias on curved parts alike.
-    options.daisy.radius =
-        radius > 0 ? radius
-                   : std::max(5, static_cast<int>(std::lround(
-                                     15.0 * views[0].gray.cols / 2736.0)));
+    // Default: the library scales the paper's R = 15 px (for 2736 px wide
+    // images) to the views' width.
+    if (radius > 0) {
+      options.daisy.radius = radius;
+      options.auto_daisy_radius = false;
+    }
     const TriangleMesh mesh = ReadPlyMesh(folder / "truth" / "mesh.ply");
     const double ground_px_mm =
         GroundPixelMm(ReadPosesJson(folder / "truth" / "poses.json"),
@@ -118,7 +117,7 @@ int main(int argc, char** argv) {
                             .count());
     }
     std::sort(seconds.begin(), seconds.end());
-    const double peak_gb = PeakRssGb();
+    const double peak_gb = PeakRssMiB() / 1024.0;
     CloudMetricsOptions metric_options;
     metric_options.thresholds_mm = {1.0 * ground_px_mm, 2.0 * ground_px_mm};
 
@@ -126,7 +125,7 @@ int main(int argc, char** argv) {
         "daisy_mvs_bench: %s, %zu views %dx%d, stride %d, DAISY radius %d, "
         "%u cores\n",
         folder.c_str(), views.size(), views[0].gray.cols, views[0].gray.rows,
-        options.stride, options.daisy.radius,
+        options.stride, tolerant.summary.daisy_radius,
         std::thread::hardware_concurrency());
     std::printf(
         "ground pixel %.4f mm; time %.1f s (median of %zu); peak RSS "

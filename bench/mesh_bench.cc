@@ -18,24 +18,18 @@
 
 #include <omp.h>
 
+#include "bench/bench_util.h"
 #include "core/mesh_topology.h"
 #include "mesh/mesh_pipeline.h"
 #include "mesh/test_shapes.h"
 
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
 namespace {
 
 using namespace ento3d;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-double PeakRssMb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
-}
 
 // First-order distance of p to the ellipsoid with semi-axes r.
 double EllipsoidDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& r) {
@@ -109,7 +103,7 @@ int main(int argc, char** argv) {
   std::printf("%-34s %12.2f\n", "repair", Median(repair));
   std::printf("%-34s %12.2f\n", "colour (from cloud)", Median(colour));
   std::printf("%-34s %12.2f\n", "total incl. export", Median(total));
-  std::printf("%-34s %12.1f\n", "peak RSS (MB)", PeakRssMb());
+  std::printf("%-34s %12.1f\n", "peak RSS (MB)", PeakRssMiB());
   std::printf("%-34s %12zu\n", "points after clean-up",
               summary.cleanup.output_points);
   std::printf("%-34s %12zu\n", "faces", mesh.faces.size());

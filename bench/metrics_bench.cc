@@ -20,10 +20,15 @@
 
 #include <omp.h>
 
+#include "bench/bench_util.h"
 #include "synth/cloud_metrics.h"
 #include "synth/mesh_distance.h"
 #include "synth/point_kd_tree.h"
 #include "synth/surface_sampling.h"
+
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
 
 namespace {
 
@@ -105,11 +110,6 @@ double Seconds(const std::function<void()>& run) {
       .count();
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,8 +145,6 @@ int main(int argc, char** argv) {
     t_total.push_back(Seconds(
         [&] { metrics = ento3d::EvaluateCloud(cloud, mesh, options); }));
   }
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
   std::printf("metrics_bench: cloud vs true mesh, median of %d runs\n", runs);
   std::printf("  mesh %zu triangles, cloud %zu points, %zu surface samples\n",
               mesh.faces.size(), cloud.size(), metrics.num_surface_samples);
@@ -162,7 +160,7 @@ int main(int argc, char** argv) {
   std::printf("  %-34s %10.3f\n", "completeness: samples -> cloud",
               Median(t_comp));
   std::printf("  %-34s %10.3f\n", "EvaluateCloud, all of it", Median(t_total));
-  std::printf("  peak RSS %.1f MiB\n", usage.ru_maxrss / 1024.0);
+  std::printf("  peak RSS %.1f MiB\n", PeakRssMiB());
   const ento3d::CloudPartMetrics& all = metrics.parts[0];
   std::printf("  check: accuracy median %.4f mm, F@0.05 %.3f\n",
               all.accuracy.median, all.scores[1].fscore);

@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "core/error.h"
 #include "core/rig_config_io.h"
@@ -34,6 +35,10 @@
 #include "synth/pose_metrics.h"
 #include "synth/specimen_folder.h"
 #include "synth/truth_io.h"
+
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
 
 namespace fs = std::filesystem;
 using namespace ento3d;
@@ -50,12 +55,6 @@ struct Row {
   std::vector<double> solve_seconds;  // our adjustments: Ceres only
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 void Score(const Reconstruction& estimate, const Reconstruction& truth,
            Row* row) {
   PoseMetricsOptions options;
@@ -66,19 +65,6 @@ void Score(const Reconstruction& estimate, const Reconstruction& truth,
   row->centre_mean = m.centre_mm.mean;
   row->centre_max = m.centre_mm.max;
   row->registered = m.images.size();
-}
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-long PeakRssMb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  rusage children{};
-  getrusage(RUSAGE_CHILDREN, &children);
-  return std::max(usage.ru_maxrss, children.ru_maxrss) / 1024;
 }
 
 }  // namespace
@@ -150,7 +136,7 @@ int main(int argc, char** argv) {
     ColmapRefineSummary matching;
     auto start = std::chrono::steady_clock::now();
     PrepareColmapMatches(folder, base, &matching);
-    const double matching_seconds = Seconds(start);
+    const double matching_seconds = SecondsSince(start);
     base.reuse_matches = true;
 
     RigBundleAdjustmentSummary rig_summary;
@@ -190,7 +176,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const ColmapRefineSummary s =
             RefineWithColmap(folder, options, adjuster);
-        row.seconds.push_back(Seconds(t0));
+        row.seconds.push_back(SecondsSince(t0));
         row.solve_seconds.push_back(solve);
         row.reprojection_px = s.reprojection_after_px;
         row.points = s.final_points;
@@ -210,7 +196,7 @@ int main(int argc, char** argv) {
         ColmapRefineSummary s;
         const auto t0 = std::chrono::steady_clock::now();
         const Reconstruction mapped = MapWithoutPriors(folder, base, &s);
-        row.seconds.push_back(Seconds(t0));
+        row.seconds.push_back(SecondsSince(t0));
         row.reprojection_px = s.reprojection_after_px;
         row.points = s.final_points;
         Score(mapped, truth, &row);
@@ -276,8 +262,8 @@ int main(int argc, char** argv) {
             ? 0.0
             : std::abs(rig_summary.camera_params[0] - true_f) /
                   rig_summary.camera_stddev[0]);
-    std::printf("\npeak memory %ld MB (this process or one colmap step)\n",
-                PeakRssMb());
+    std::printf("\npeak memory %.0f MiB (this process or one colmap step)\n",
+                PeakRssMiB(true));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "refine_bench: %s\n", e.what());
     return 1;

@@ -27,6 +27,7 @@
 #include <omp.h>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/bench_util.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "stacking/specimen_mask.h"
@@ -37,21 +38,16 @@
 #include "synth/mask_metrics.h"
 #include "synth/specimen_folder.h"
 
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
 namespace fs = std::filesystem;
 using namespace ento3d;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 struct Args {
   std::string folder, render;
@@ -154,7 +150,7 @@ cv::Mat RunEnfuse(const std::vector<fs::path>& files, const fs::path& work,
   }
   fuse += " > " + (work / "enfuse.log").string() + " 2>&1";
   if (std::system(fuse.c_str()) != 0) return {};
-  *seconds = Seconds(start);
+  *seconds = SecondsSince(start);
   return ReadImage(work / "fused.tif", ImageReadMode::kColor);
 }
 
@@ -212,7 +208,7 @@ void QualityTable(const fs::path& folder, const Args& args) {
     for (int r = 0; r < args.runs; ++r) {
       const Clock::time_point start = Clock::now();
       result = StackSliceFiles(files, options);
-      times.push_back(Seconds(start));
+      times.push_back(SecondsSince(start));
     }
     transforms.push_back(result.transforms);
     Score(result.fusion.image, truth, mask, &ours);
@@ -259,7 +255,7 @@ void QualityTable(const fs::path& folder, const Args& args) {
       const Clock::time_point start = Clock::now();
       const StackViewResult r =
           StackSliceFiles(files, StackViewOptions(), &shared);
-      reuse.seconds.push_back(Seconds(start));
+      reuse.seconds.push_back(SecondsSince(start));
       reuse.input_mp = files.size() * truth.total() / 1e6;
       Score(r.fusion.image, truth, mask, &reuse);
     }
@@ -296,7 +292,7 @@ int StackOnly(const fs::path& dir) {
   }
   Clock::time_point start = Clock::now();
   const StackViewResult r = StackSliceFiles(files, StackViewOptions());
-  const double aligned = Seconds(start);
+  const double aligned = SecondsSince(start);
   // Again with the transforms given, as --reuse-transforms does per view.
   start = Clock::now();
   const StackViewResult again =
@@ -304,7 +300,8 @@ int StackOnly(const fs::path& dir) {
   std::printf(
       "aligning %.3f s (read %.3f align %.3f fuse %.3f); reused "
       "transforms %.3f s\n",
-      aligned, r.read_seconds, r.align_seconds, r.fuse_seconds, Seconds(start));
+      aligned, r.read_seconds, r.align_seconds, r.fuse_seconds,
+      SecondsSince(start));
   (void)again;
   return 0;
 }

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "core/rig_model.h"
 #include "synth/focus_sweep.h"
 #include "synth/render_defocus.h"
@@ -26,32 +27,16 @@
 #include "synth/scene_rig.h"
 #include "synth/scene_specimen.h"
 
+using ento3d::bench::CpuSeconds;
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
 namespace {
 
 using namespace ento3d;
 
 const cv::Vec3f kBackground(0.78f, 0.80f, 0.84f);
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-double PeakRssMiB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
-}
-
-// User + system CPU seconds of this process so far: on a machine shared
-// with other jobs, CPU seconds / cores is what a quiet machine's wall time
-// would be.
-double CpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
-         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
 
 // Runs `work` `runs` times; prints the median and the per-view time.
 void Row(const char* name, int runs, int views,

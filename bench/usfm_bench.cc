@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "colmap_bridge/middlebury.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
@@ -28,21 +29,17 @@
 #include "sfm/sequence_sfm.h"
 #include "synth/pose_metrics.h"
 
+using ento3d::bench::CpuSeconds;
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
 namespace fs = std::filesystem;
 using namespace ento3d;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 struct Args {
   std::string dataset = ENTO3D_DATASETS_DIR "/middlebury/templeRing";
@@ -84,13 +81,6 @@ const Reconstruction& Largest(const std::vector<SfmPart>& parts) {
       ->reconstruction;
 }
 
-double CpuSeconds(int who) {
-  rusage usage{};
-  getrusage(who, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
-         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 double PeakMb(int who) {
   rusage usage{};
   getrusage(who, &usage);
@@ -106,7 +96,7 @@ void RunOurs(const Args& args, const std::vector<fs::path>& images,
     const double cpu = CpuSeconds(RUSAGE_SELF);
     const SequenceSfmSummary summary =
         RunSequenceSfm(images, args.dataset, camera, options);
-    row->total_s.push_back(Seconds(start));
+    row->total_s.push_back(SecondsSince(start));
     row->cpu_s.push_back(CpuSeconds(RUSAGE_SELF) - cpu);
     row->extract_s.push_back(summary.feature_seconds);
     row->match_s.push_back(summary.matching_seconds);
@@ -135,16 +125,16 @@ void RunColmap(const Args& args, const Reconstruction* truth, Row* row) {
     Colmap("feature_extractor --database_path " + db + " --image_path " +
            args.dataset +
            " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0");
-    row->extract_s.push_back(Seconds(start));
+    row->extract_s.push_back(SecondsSince(start));
     auto stage = Clock::now();
     Colmap("exhaustive_matcher --database_path " + db +
            " --SiftMatching.use_gpu 0");
-    row->match_s.push_back(Seconds(stage));
+    row->match_s.push_back(SecondsSince(stage));
     stage = Clock::now();
     Colmap("mapper --database_path " + db + " --image_path " + args.dataset +
            " --output_path " + (work / "sparse").string());
-    row->map_s.push_back(Seconds(stage));
-    row->total_s.push_back(Seconds(start));
+    row->map_s.push_back(SecondsSince(stage));
+    row->total_s.push_back(SecondsSince(start));
     row->cpu_s.push_back(CpuSeconds(RUSAGE_CHILDREN) - cpu);
     std::vector<Reconstruction> models;
     for (const auto& entry : fs::directory_iterator(work / "sparse"))

@@ -139,9 +139,11 @@ void AddDensifyCommand(CLI::App& app) {
                   "Depth agreement tolerance, in ground pixels")
       ->capture_default_str();
   cmd->add_option("--daisy-radius", m.daisy.radius,
-                  "DAISY descriptor radius in pixels (smaller: less bias on "
-                  "curved parts at low resolution)")
-      ->capture_default_str();
+                  "DAISY descriptor radius in pixels (default: 15 at the "
+                  "rig's 2736 px width, scaled to the image width, at least "
+                  "8)")
+      ->each(
+          [mvs = &m](const std::string&) { mvs->auto_daisy_radius = false; });
   cmd->add_option("--shading-sigma", m.shading_removal_sigma,
                   "Divide images by their blur of this sigma before matching "
                   "(0 = off)")

@@ -226,6 +226,7 @@ std::string DaisyMvsSummary::Report() const {
       << " pixels unambiguous; " << consistent_depths << " consistent; "
       << descriptor_comparisons << " descriptor comparisons; "
       << removed_by_cross_view << " removed by cross-view consistency\n"
+      << "  DAISY radius: " << daisy_radius << " px\n"
       << "  depth range: sphere at (" << sphere.centre.transpose()
       << ") radius " << sphere.radius << "\n"
       << "  time: descriptors " << seconds_descriptors << " s, matching "
@@ -264,7 +265,10 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
           StrCat("view ", views[i].name, ": empty mask, skipped"));
     }
   }
-  DescriptorCache cache(views, masks, options, &summary.seconds_descriptors);
+  DaisyMvsOptions resolved = options;
+  resolved.daisy = options.DaisyForWidth(views.front().gray.cols);
+  summary.daisy_radius = resolved.daisy.radius;
+  DescriptorCache cache(views, masks, resolved, &summary.seconds_descriptors);
   std::vector<std::vector<int>> view_neighbours(views.size());
   Progress progress("densify views", static_cast<long>(views.size()));
   for (int i = 0; i < static_cast<int>(views.size()); ++i) {

@@ -17,6 +17,7 @@ namespace ento3d {
 struct DaisyMvsSummary {
   int views = 0;
   int views_with_depth = 0;
+  int daisy_radius = 0;               // the descriptor radius used (px)
   std::vector<std::string> warnings;  // one per skipped view, naming it
   long matched_pixels = 0;            // reference pixels tried, all pairs
   long accepted_pair_depths = 0;      // passed the ratio test

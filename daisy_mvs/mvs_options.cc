@@ -1,8 +1,22 @@
 #include "daisy_mvs/mvs_options.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 
 namespace ento3d {
+
+DaisyOptions DaisyMvsOptions::DaisyForWidth(int width) const {
+  DaisyOptions chosen = daisy;
+  if (auto_daisy_radius && width > 0) {
+    chosen.radius = std::max(
+        kMinAutoDaisyRadius,
+        static_cast<int>(std::lround(static_cast<double>(daisy.radius) * width /
+                                     kReferenceWidthPx)));
+  }
+  return chosen;
+}
 
 bool DaisyMvsOptions::Check(std::string* error) const {
   auto fail = [&](const std::string& what) {

@@ -10,6 +10,15 @@ namespace ento3d {
 
 struct DaisyMvsOptions {
   DaisyOptions daisy;
+  // Scale DAISY's radius with the image: Tola's 15 px suits the rig's
+  // 2736 px frames, but on smaller frames the same pixel radius spans more
+  // of the specimen and blurs legs and edges. When on, daisy.radius becomes
+  // 15 * width / 2736, never below kMinAutoDaisyRadius; off keeps it.
+  bool auto_daisy_radius = true;
+  static constexpr int kMinAutoDaisyRadius = 8;
+  static constexpr int kReferenceWidthPx = 2736;
+  // daisy with the radius chosen for views `width` pixels wide.
+  DaisyOptions DaisyForWidth(int width) const;
 
   // Before the descriptors, each image may be divided by its Gaussian blur
   // of this sigma (pixels; 0 = off), removing smooth shading that follows a
