@@ -161,8 +161,9 @@ int main(int argc, char** argv) {
         } else if (adjust == "prior") {
           adjuster = [&](int, Reconstruction* r) {
             std::map<image_t, Rigid3> priors_map;
-            for (const auto& [id, image] :
-                 RigModel(nominal).MakeReconstruction(0).images())
+            const Reconstruction prior_poses =
+                RigModel(nominal).MakeReconstruction(0);  // outlives the loop
+            for (const auto& [id, image] : prior_poses.images())
               priors_map[id] = image.cam_from_world;
             PriorBundleAdjustmentOptions o;
             o.rotation_sigma_deg = nominal.uncertainty.rotation_deg;

@@ -57,7 +57,8 @@ ReconstructionAdjuster PriorAdjuster(const fs::path& prior_model,
                                      const PriorBundleAdjustmentOptions& o) {
   return [=](int, Reconstruction* reconstruction) {
     std::map<image_t, Rigid3> priors;
-    for (const auto& [id, image] : ReadModel(prior_model).images())
+    const Reconstruction prior = ReadModel(prior_model);  // outlives the loop
+    for (const auto& [id, image] : prior.images())
       priors[id] = image.cam_from_world;
     return PriorBundleAdjust(priors, o, reconstruction).FullReport();
   };

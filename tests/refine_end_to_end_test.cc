@@ -99,6 +99,17 @@ TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
                      "rig_refined.yaml");
   EXPECT_NE(pasted.geometry.camera_rotation_deg.norm(), 0.0);
 
+  // The pose-prior adjustment from the same matches: free poses held near
+  // their priors by rig.yaml's uncertainties. With 6 free parameters per
+  // view on ~370 points it gains less than the rig model (measured: true
+  // points reprojected 13.9 -> 7.8 px, rotations no better).
+  const testing::CliResult prior = RunEnto3d(
+      {"refine", folder.string(), "--refiner", "prior", "--reuse-matches"});
+  ASSERT_EQ(prior.exit_code, 0) << prior.err;
+  const PoseMetrics by_prior = Score(ReadModel(folder / "sparse"), folder);
+  EXPECT_LT(by_prior.reprojection_px.mean, 0.75 * priors.reprojection_px.mean)
+      << scores << Describe("prior", by_prior) << prior.out;
+
   // colmap's own adjustment from the same matches. On so few tracks it can
   // drift far from the priors (nothing holds a view near its prior); then
   // the summary must flag the views that moved, never pass them silently.
@@ -113,7 +124,10 @@ TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
   EXPECT_GT(by_colmap.rotation_deg.mean, refined.rotation_deg.mean)
       << "the rig refiner should beat colmap's bundle_adjuster here\n"
       << scores << Describe("colmap", by_colmap);
-  std::fputs((scores + Describe("colmap", by_colmap)).c_str(), stdout);
+  std::fputs(
+      (scores + Describe("prior", by_prior) + Describe("colmap", by_colmap))
+          .c_str(),
+      stdout);
   EXPECT_FALSE(fs::exists(folder / "sparse" / "rig_refined.yaml"));
 }
 
