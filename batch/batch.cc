@@ -6,6 +6,7 @@
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,34 @@ void WriteSubmissions(const fs::path& state_folder,
 }
 
 }  // namespace
+
+std::vector<ArrayStage> SplitDenseStages(const SlurmJobOptions& job) {
+  static const std::set<std::string> kBeforeDensify = {
+      "acquire", "stack", "mask", "pose", "refine"};
+  ArrayStage prepare;
+  prepare.description = "the steps before densify, one task per specimen";
+  prepare.use_job_run_arguments = false;
+  const std::vector<std::string>& args = job.run_arguments;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--until" && i + 1 < args.size()) {
+      Require<OptionError>(kBeforeDensify.count(args[i + 1]) == 0,
+                           "batch: --dense-parts with --until ", args[i + 1],
+                           ": the run stops before densify, nothing to split");
+      ++i;  // the prepare stage stops at refine instead
+      continue;
+    }
+    prepare.run_arguments.push_back(args[i]);
+  }
+  prepare.run_arguments.insert(prepare.run_arguments.end(),
+                               {"--until", "refine"});
+  ArrayStage parts;
+  parts.description =
+      StrCat("the densify step in ", job.dense_parts, " parts, ",
+             job.dense_parts, " tasks per specimen");
+  parts.use_job_run_arguments = false;
+  parts.dense_parts = job.dense_parts;
+  return {prepare, parts};
+}
 
 std::vector<SubmissionRecord> ReadSubmissions(const fs::path& state_folder) {
   const fs::path path = state_folder / kSubmissionsFile;
@@ -155,10 +184,20 @@ BatchSubmitSummary SubmitCollection(const fs::path& collection,
   for (int n = 2; fs::exists(submission_folder); ++n)
     submission_folder = state_folder / StrCat(stamp, "-", n);
   const fs::path task_list = submission_folder / "tasks.txt";
+  const size_t num_specimens = summary.plan.to_submit.size();
   summary.script_path = submission_folder / "job.sbatch";
-  summary.script =
-      ArrayJobScript(options.job, ento3d, task_list,
-                     summary.plan.to_submit.size(), state_folder / "slurm");
+  summary.script = ArrayJobScript(options.job, ento3d, task_list, num_specimens,
+                                  state_folder / "slurm");
+  if (options.job.dense_parts > 1) {
+    for (const ArrayStage& stage : SplitDenseStages(options.job)) {
+      summary.stage_script_paths.push_back(
+          submission_folder /
+          StrCat("stage", summary.stage_scripts.size() + 1, ".sbatch"));
+      summary.stage_scripts.push_back(
+          ArrayJobScript(options.job, ento3d, task_list, num_specimens,
+                         state_folder / "slurm", stage));
+    }
+  }
   if (options.dry_run) return summary;
 
   std::string tasks;
@@ -168,7 +207,19 @@ BatchSubmitSummary SubmitCollection(const fs::path& collection,
   WriteFileAtomically(task_list, tasks);
   WriteFileAtomically(summary.script_path, summary.script);
   try {
-    summary.job_id = SubmitBatchScript(summary.script_path, options.commands);
+    // Each stage waits for the whole previous one, failed tasks included
+    // (afterany, not afterok): one specimen's failure must not hold back
+    // the others, and each task checks its own specimen's inputs.
+    std::string dependency;
+    for (size_t i = 0; i < summary.stage_scripts.size(); ++i) {
+      WriteFileAtomically(summary.stage_script_paths[i],
+                          summary.stage_scripts[i]);
+      summary.stage_job_ids.push_back(SubmitBatchScript(
+          summary.stage_script_paths[i], options.commands, dependency));
+      dependency = "afterany:" + summary.stage_job_ids.back();
+    }
+    summary.job_id =
+        SubmitBatchScript(summary.script_path, options.commands, dependency);
   } catch (...) {
     // Not submitted: leave no task list that looks like a submission.
     std::error_code ec;

@@ -62,9 +62,22 @@ struct BatchSubmitSummary {
   std::string job_id;  // empty for a dry run or when nothing needed work
   std::filesystem::path script_path;
   std::string script;  // the sbatch script (also for a dry run)
+  // With a split densify (SlurmJobOptions::dense_parts > 1) job_id and
+  // script are the last job's, which finishes every specimen; these run
+  // first: the steps before densify, then the densify parts, each job
+  // waiting for the one before (--dependency=afterany).
+  std::vector<std::string> stage_job_ids;
+  std::vector<std::filesystem::path> stage_script_paths;
+  std::vector<std::string> stage_scripts;
 };
 
-// Plans and submits one job array for the specimens that need work.
+// The job arrays that run before the last one when the densify step is
+// split (job.dense_parts > 1): the steps up to refine, then the densify
+// parts. Throws OptionError when the run arguments stop before densify.
+std::vector<ArrayStage> SplitDenseStages(const SlurmJobOptions& job);
+
+// Plans and submits one job array for the specimens that need work (three,
+// one after the other, with a split densify).
 BatchSubmitSummary SubmitCollection(const std::filesystem::path& collection,
                                     const BatchSubmitOptions& options,
                                     const NeedsWorkFunction& needs_work);

@@ -137,6 +137,48 @@ TEST(SlurmScript, TaskRunsItsSpecimenAndLogsInItsFolder) {
   EXPECT_FALSE(fs::exists(dir / "ant" / "logs"));
 }
 
+TEST(SlurmScript, SplitDensifyRunsEachSpecimensPartsAfterItsPreparation) {
+  const fs::path dir = testing::FreshTempDir("batch_script_split");
+  MakeSpecimen(dir / "ant");
+  MakeSpecimen(dir / "bee");
+  WriteFileAtomically(dir / "tasks.txt", (dir / "ant").string() + "\n" +
+                                             (dir / "bee").string() + "\n");
+  WriteScript(dir / "fake-ento3d", "echo \"ran $*\"");
+  SlurmJobOptions job;
+  job.dense_parts = 3;
+  job.run_arguments = {"--until", "mesh", "--force", "densify"};
+  const std::vector<ArrayStage> stages = SplitDenseStages(job);
+  ASSERT_EQ(stages.size(), 2u);
+  // The preparation stops at refine instead of the job's --until.
+  const std::string prepare = ArrayJobScript(
+      job, dir / "fake-ento3d", dir / "tasks.txt", 2, dir / "slurm", stages[0]);
+  EXPECT_NE(prepare.find("--array=0-1\n"), std::string::npos) << prepare;
+  EXPECT_NE(prepare.find("'--force' 'densify' '--until' 'refine'"),
+            std::string::npos)
+      << prepare;
+  EXPECT_EQ(prepare.find("'mesh'"), std::string::npos) << prepare;
+  // Three part tasks per specimen: task 4 is bee's second part.
+  const std::string parts = ArrayJobScript(
+      job, dir / "fake-ento3d", dir / "tasks.txt", 2, dir / "slurm", stages[1]);
+  EXPECT_NE(parts.find("--array=0-5\n"), std::string::npos) << parts;
+  WriteFileAtomically(dir / "parts.sbatch", parts);
+  SubprocessOptions env;
+  env.environment = {"SLURM_ARRAY_TASK_ID=4", "SLURM_ARRAY_JOB_ID=78"};
+  ASSERT_TRUE(
+      RunSubprocess({"bash", (dir / "parts.sbatch").string()}, env).ok());
+  const std::string log =
+      ReadFileToString(dir / "bee" / "logs" / "slurm-78_4.log");
+  EXPECT_NE(log.find("ran run " + (dir / "bee").string() + " --dense-part 2/3"),
+            std::string::npos)
+      << log;
+  // A run that stops before densify has nothing to split.
+  job.run_arguments = {"--until", "mask"};
+  EXPECT_THROW(SplitDenseStages(job), OptionError);
+  job.dense_parts = -1;
+  std::string error;
+  EXPECT_FALSE(job.Check(&error));
+}
+
 TEST(Plan, SkipsUpToDateAndQueuedSpecimens) {
   const std::vector<SpecimenFolder> specimens = {
       {"ant", "/c/ant"}, {"bee", "/c/bee"}, {"fly", "/c/fly"}};

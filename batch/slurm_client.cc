@@ -45,10 +45,13 @@ std::map<std::string, std::string> ParseStateLines(const std::string& text) {
 }  // namespace
 
 std::string SubmitBatchScript(const fs::path& script,
-                              const SlurmCommands& commands) {
+                              const SlurmCommands& commands,
+                              const std::string& dependency) {
   RequireTool(commands.sbatch);
-  const SubprocessResult result =
-      RunSubprocess({commands.sbatch, "--parsable", script.string()});
+  std::vector<std::string> argv = {commands.sbatch, "--parsable"};
+  if (!dependency.empty()) argv.push_back("--dependency=" + dependency);
+  argv.push_back(script.string());
+  const SubprocessResult result = RunSubprocess(argv);
   Require<Error>(result.ok(), "sbatch refused ", script.string(), " (",
                  result.Describe(), "): ", FirstLine(result.output));
   // --parsable prints "ID" or "ID;CLUSTER", possibly after warnings.

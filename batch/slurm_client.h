@@ -15,11 +15,13 @@ struct SlurmCommands {
   std::string sacct = "sacct";
 };
 
-// Submits a batch script with `sbatch --parsable`; returns the job id.
-// Throws Error with sbatch's own message when it fails, or FileError when
-// sbatch is not installed (this machine is not a Slurm submit host).
+// Submits a batch script with `sbatch --parsable` (and `--dependency=` the
+// given dependency, e.g. "afterany:123", when not empty); returns the job
+// id. Throws Error with sbatch's own message when it fails, or FileError
+// when sbatch is not installed (this machine is not a Slurm submit host).
 std::string SubmitBatchScript(const std::filesystem::path& script,
-                              const SlurmCommands& commands = {});
+                              const SlurmCommands& commands = {},
+                              const std::string& dependency = "");
 
 // The queue state ("PENDING", "RUNNING", ...) of every array task of the
 // given jobs still in the queue, keyed "JOB_TASK". Jobs that left the queue

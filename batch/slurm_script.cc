@@ -1,5 +1,6 @@
 #include "batch/slurm_script.h"
 
+#include <algorithm>
 #include <regex>
 #include <sstream>
 
@@ -26,6 +27,11 @@ bool SlurmJobOptions::Check(std::string* error) const {
   if (!std::regex_match(time_limit, kTime)) {
     *error = StrCat("batch time limit \"", time_limit,
                     "\" is not Slurm's [D-]HH:MM:SS form (e.g. 04:00:00)");
+    return false;
+  }
+  if (dense_parts < 0 || dense_parts > 1000) {
+    *error = StrCat("batch dense parts = ", dense_parts,
+                    "; must be 0 or 1 (no split) up to 1000");
     return false;
   }
   if (max_running < 0) {
@@ -58,14 +64,18 @@ std::string ShellQuote(const std::string& text) {
 std::string ArrayJobScript(const SlurmJobOptions& options,
                            const std::filesystem::path& ento3d_executable,
                            const std::filesystem::path& task_list,
-                           size_t num_tasks,
-                           const std::filesystem::path& slurm_output_folder) {
+                           size_t num_specimens,
+                           const std::filesystem::path& slurm_output_folder,
+                           const ArrayStage& stage) {
   std::string error;
   Require<OptionError>(options.Check(&error), error);
-  Require<OptionError>(num_tasks > 0, "a job array needs at least one task");
+  Require<OptionError>(num_specimens > 0,
+                       "a job array needs at least one task");
+  const size_t parts = std::max(1, stage.dense_parts);
+  const size_t num_tasks = num_specimens * parts;
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# Written by `ento3d batch submit`: one array task per specimen.\n"
+    << "# Written by `ento3d batch submit`: " << stage.description << ".\n"
     << "#SBATCH --job-name=" << options.job_name << "\n"
     << "#SBATCH --array=0-" << num_tasks - 1;
   if (options.max_running > 0) s << "%" << options.max_running;
@@ -80,7 +90,7 @@ std::string ArrayJobScript(const SlurmJobOptions& options,
   s << "#SBATCH --output=" << (slurm_output_folder / "slurm-%A_%a.out").string()
     << "\n"
     << "set -euo pipefail\n"
-    << "specimen=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" "
+    << "specimen=$(sed -n \"$((SLURM_ARRAY_TASK_ID / " << parts << " + 1))p\" "
     << ShellQuote(task_list.string()) << ")\n"
     << "if [ -z \"$specimen\" ] || [ ! -d \"$specimen\" ]; then\n"
     << "  echo \"ento3d batch: task $SLURM_ARRAY_TASK_ID has no specimen "
@@ -98,7 +108,14 @@ std::string ArrayJobScript(const SlurmJobOptions& options,
     << options.cpus_per_task << "}\"\n"
     << "exec " << ShellQuote(ento3d_executable.string())
     << " run \"$specimen\"";
-  for (const std::string& argument : options.run_arguments)
+  if (stage.dense_parts > 0)
+    s << " --dense-part \"$((SLURM_ARRAY_TASK_ID % " << parts << " + 1))/"
+      << parts << "\"";
+  if (stage.use_job_run_arguments) {
+    for (const std::string& argument : options.run_arguments)
+      s << " " << ShellQuote(argument);
+  }
+  for (const std::string& argument : stage.run_arguments)
     s << " " << ShellQuote(argument);
   s << "\n";
   return s.str();

@@ -48,11 +48,25 @@ void RunSubmit(const SubmitCommandOptions& c) {
   if (plan.to_submit.empty()) {
     std::printf("nothing to submit\n");
   } else if (options.dry_run) {
-    std::printf("dry run: would write %s and submit:\n%s",
-                summary.script_path.c_str(), summary.script.c_str());
+    for (size_t i = 0; i < summary.stage_scripts.size(); ++i) {
+      std::printf("dry run: would write %s and submit%s:\n%s",
+                  summary.stage_script_paths[i].c_str(),
+                  i == 0 ? "" : " after the job before",
+                  summary.stage_scripts[i].c_str());
+    }
+    std::printf("dry run: would write %s and submit%s:\n%s",
+                summary.script_path.c_str(),
+                summary.stage_scripts.empty() ? "" : " after the job before",
+                summary.script.c_str());
   } else {
-    std::printf("submitted job array %s (%zu tasks); script %s\n",
+    for (size_t i = 0; i < summary.stage_job_ids.size(); ++i) {
+      std::printf("submitted job array %s (stage %zu); script %s\n",
+                  summary.stage_job_ids[i].c_str(), i + 1,
+                  summary.stage_script_paths[i].c_str());
+    }
+    std::printf("submitted job array %s (%zu tasks%s); script %s\n",
                 summary.job_id.c_str(), plan.to_submit.size(),
+                summary.stage_job_ids.empty() ? "" : ", after the stages above",
                 summary.script_path.c_str());
   }
 }
@@ -91,6 +105,12 @@ void AddSubmit(CLI::App& batch) {
                   "Extra argument for `ento3d run`, repeatable");
   cmd->add_option("--ento3d", o->ento3d,
                   "The ento3d the tasks run (default: this one)");
+  cmd->add_option("--dense-parts", job.dense_parts,
+                  "Split each specimen's densify step over this many array "
+                  "tasks (view ranges, possibly on several nodes), between "
+                  "a job for the steps before it and one that fuses and "
+                  "finishes (0 or 1: no split)")
+      ->capture_default_str();
   cmd->add_flag("--dry-run", o->submit.dry_run,
                 "Print the sbatch script instead of submitting; writes "
                 "nothing");

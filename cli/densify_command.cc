@@ -23,8 +23,23 @@ struct DensifyCommandOptions {
   std::string poses = "auto";
   std::string out;  // default FOLDER/dense
   bool no_masks = false;
+  std::string part;    // "K/N": match only the K-th of N view ranges
+  bool fresh = false;  // match every view again, ignoring stored maps
   DaisyMvsOptions mvs;
 };
+
+// "K/N" (1 <= K <= N) as the K-th of N contiguous ranges of `num_views`:
+// neighbouring views share descriptors, so contiguous ranges compute fewer.
+void ParsePart(const std::string& text, int num_views, DaisyMvsRun* run) {
+  int k = 0, n = 0;
+  char tail = 0;
+  Require<OptionError>(
+      std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) == 2 && n >= 1 &&
+          k >= 1 && k <= n,
+      "--part ", text, ": give K/N with 1 <= K <= N, e.g. 2/4");
+  run->first_view = static_cast<int>(static_cast<long>(k - 1) * num_views / n);
+  run->end_view = static_cast<int>(static_cast<long>(k) * num_views / n);
+}
 
 std::vector<MvsView> LoadViews(const fs::path& folder,
                                const Reconstruction& poses, bool use_masks) {
@@ -96,9 +111,27 @@ void RunDensify(const DensifyCommandOptions& options) {
   std::vector<Eigen::Vector3d> sparse_points;
   for (const auto& [id, point] : poses.points3D())
     sparse_points.push_back(point.xyz);
-  const DaisyMvsResult result = RunDaisyMvs(views, options.mvs, sparse_points);
   const fs::path out =
       options.out.empty() ? folder / "dense" : fs::path(options.out);
+  // Each view's depth is kept in OUT/views: a killed run resumes there, and
+  // the parts of a split run meet there.
+  const ViewDepthStore store(out / "views");
+  DaisyMvsRun run;
+  run.store = &store;
+  run.fresh = options.fresh;
+  if (!options.part.empty())
+    ParsePart(options.part, static_cast<int>(views.size()), &run);
+  const DaisyMvsResult result =
+      RunDaisyMvs(views, options.mvs, sparse_points, run);
+  if (result.summary.partial) {
+    std::printf("%s", result.summary.Report().c_str());
+    std::printf(
+        "part %s: views %d to %d of %zu stored in %s; `ento3d densify` "
+        "without --part fuses them once every part is done\n",
+        options.part.c_str(), run.first_view + 1, run.end_view, views.size(),
+        store.folder().c_str());
+    return;
+  }
   WriteDaisyMvsResult(result, views, out);
   WriteColmapWorkspaceModel(folder, poses, out);
   std::printf("%s", result.summary.Report().c_str());
@@ -123,6 +156,14 @@ void AddDensifyCommand(CLI::App& app) {
                   "Output folder (default FOLDER/dense)");
   cmd->add_flag("--no-masks", options->no_masks,
                 "Ignore masks/ and match whole views");
+  cmd->add_option("--part", options->part,
+                  "K/N: match only the K-th of N view ranges and store their "
+                  "depth maps in OUT/views, without fusing (for a split over "
+                  "several processes or Slurm array tasks); a run without "
+                  "--part then fuses from the stored maps");
+  cmd->add_flag("--fresh", options->fresh,
+                "Match every view again instead of reusing the current depth "
+                "maps stored in OUT/views");
   DaisyMvsOptions& m = options->mvs;
   cmd->add_option("--stride", m.stride, "Match every N-th pixel in x and y")
       ->capture_default_str();

@@ -109,6 +109,12 @@ void RunRun(const CLI::App& app, RunArgs args) {
   if (const char* kill_at = std::getenv("ENTO3D_TEST_KILL_AT"))
     args.run.kill_at = kill_at;
   const RunSummary summary = RunPipeline(folder, config, schemas, args.run);
+  if (!args.run.dense_part.empty()) {
+    std::printf("densify part %s done in %.1f s (log: %s)\n",
+                args.run.dense_part.c_str(), summary.seconds,
+                (folder / "logs").c_str());
+    return;
+  }
   if (args.run.check_only) {
     for (const std::string& line : summary.stale)
       std::printf("stale: %s\n", line.c_str());
@@ -138,6 +144,10 @@ void AddRun(CLI::App& app) {
   cmd->add_option("--until", args->run.until, "Stop after this step");
   cmd->add_option("--force", args->run.force,
                   "Run these steps even when up to date (or all)");
+  cmd->add_option("--dense-part", args->run.dense_part,
+                  "K/N: run only part K of N of the densify step (its view "
+                  "range), storing depth maps that a later full run fuses; "
+                  "for `ento3d batch submit --dense-parts N`");
   cmd->add_flag("--check", args->run.check_only,
                 "Run nothing: exit 0 when all is up to date, 3 when work "
                 "remains, 2 on error");

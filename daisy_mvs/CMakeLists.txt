@@ -11,6 +11,7 @@ add_library(ento3d_daisy_mvs
   mvs_options.cc
   mvs_view.cc
   view_depth.cc
+  view_depth_store.cc
 )
 target_link_libraries(ento3d_daisy_mvs
   PUBLIC ento3d_core opencv_imgproc

@@ -4,6 +4,7 @@
 #include <list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -226,7 +227,9 @@ std::string DaisyMvsSummary::Report() const {
       << " pixels unambiguous; " << consistent_depths << " consistent; "
       << descriptor_comparisons << " descriptor comparisons; "
       << removed_by_cross_view << " removed by cross-view consistency\n"
-      << "  DAISY radius: " << daisy_radius << " px\n"
+      << "  DAISY radius: " << daisy_radius << " px; " << matched_views
+      << " views matched, " << reused_views << " stored maps reused"
+      << (partial ? " (part of the views: not fused)" : "") << "\n"
       << "  depth range: sphere at (" << sphere.centre.transpose()
       << ") radius " << sphere.radius << "\n"
       << "  time: descriptors " << seconds_descriptors << " s, matching "
@@ -239,10 +242,21 @@ std::string DaisyMvsSummary::Report() const {
 
 DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
                            const DaisyMvsOptions& options,
-                           const std::vector<Eigen::Vector3d>& sparse_points) {
+                           const std::vector<Eigen::Vector3d>& sparse_points,
+                           const DaisyMvsRun& run) {
   std::string error;
   if (!options.Check(&error)) throw OptionError(error);
   CheckViews(views);
+  const int num_views = static_cast<int>(views.size());
+  const int end_view = run.end_view < 0 ? num_views : run.end_view;
+  Require<OptionError>(0 <= run.first_view && run.first_view <= end_view &&
+                           end_view <= num_views,
+                       "DaisyMvsRun: views [", run.first_view, ", ",
+                       run.end_view, ") out of the ", num_views, " views");
+  const bool partial = run.first_view > 0 || end_view < num_views;
+  Require<OptionError>(!partial || run.store != nullptr,
+                       "DaisyMvsRun: a run over part of the views needs a "
+                       "store for their depth maps");
   const auto start = std::chrono::steady_clock::now();
   DaisyMvsResult result;
   DaisyMvsSummary& summary = result.summary;
@@ -272,7 +286,7 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
   std::vector<std::vector<int>> view_neighbours(views.size());
   Progress progress("densify views", static_cast<long>(views.size()));
   for (int i = 0; i < static_cast<int>(views.size()); ++i) {
-    if (!usable[i]) {
+    if (!usable[i] || i < run.first_view || i >= end_view) {
       progress.Advance();
       continue;
     }
@@ -294,6 +308,20 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       continue;
     }
     view_neighbours[i] = neighbours;
+    std::string key;
+    if (run.store != nullptr) {
+      key = ViewDepthKey(views, i, neighbours, resolved, summary.sphere);
+      std::optional<ViewDepth> stored;
+      if (!run.fresh) stored = run.store->Load(views[i].name, key);
+      if (stored.has_value()) {
+        ++summary.reused_views;
+        summary.consistent_depths += cv::countNonZero(stored->depth > 0);
+        result.depths[i] = std::move(*stored);
+        progress.Advance();
+        continue;
+      }
+    }
+    ++summary.matched_views;
     std::vector<int> keep = neighbours;
     keep.push_back(i);
     const DenseDaisy& ref_desc = cache.Get(i, keep);
@@ -324,10 +352,18 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
         CombinePairDepths(pairs, views[i].camera.MeanFocalLength(), options);
     summary.seconds_consistency += Seconds(t);
     summary.consistent_depths += cv::countNonZero(vd.depth > 0);
+    if (run.store != nullptr) run.store->Save(views[i].name, key, vd);
     result.depths[i] = std::move(vd);
     progress.Advance();
   }
   progress.Finish();
+  if (partial) {
+    // The last run filters and fuses all views' stored maps.
+    summary.partial = true;
+    summary.peak_descriptor_gb = cache.peak_gb();
+    summary.seconds_total = Seconds(start);
+    return result;
+  }
   {
     const auto t = std::chrono::steady_clock::now();
     const CrossViewConsistencyStats stats = FilterByCrossViewConsistency(

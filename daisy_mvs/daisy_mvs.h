@@ -11,13 +11,17 @@
 #include "daisy_mvs/mvs_options.h"
 #include "daisy_mvs/mvs_view.h"
 #include "daisy_mvs/view_depth.h"
+#include "daisy_mvs/view_depth_store.h"
 
 namespace ento3d {
 
 struct DaisyMvsSummary {
   int views = 0;
   int views_with_depth = 0;
-  int daisy_radius = 0;               // the descriptor radius used (px)
+  int daisy_radius = 0;   // the descriptor radius used (px)
+  int matched_views = 0;  // reference views matched in this run
+  int reused_views = 0;   // reference views whose stored depth was current
+  bool partial = false;   // a run over part of the views: nothing fused
   std::vector<std::string> warnings;  // one per skipped view, naming it
   long matched_pixels = 0;            // reference pixels tried, all pairs
   long accepted_pair_depths = 0;      // passed the ratio test
@@ -44,12 +48,28 @@ struct DaisyMvsResult {
   DaisyMvsSummary summary;
 };
 
+// How one run shares the matching with others: through stored per-view
+// depth maps, and by matching only a range of the reference views.
+struct DaisyMvsRun {
+  // Per-view depths are looked up here before matching (unless `fresh`) and
+  // stored after; null: neither.
+  const ViewDepthStore* store = nullptr;
+  bool fresh = false;
+  // Match only reference views [first_view, end_view) (indices into the
+  // views; end_view -1 = all). A run over part of the views needs a store:
+  // it stores its views' depths and stops, without the cross-view filter
+  // or fusion, which a last run over all views does from the stored maps.
+  int first_view = 0;
+  int end_view = -1;
+};
+
 // `sparse_points` (may be empty) bound the depth range when the options give
 // no bounding sphere. Throws OptionError for bad options; bad views (no
 // neighbours, empty mask, empty depth range) are skipped with a warning.
 DaisyMvsResult RunDaisyMvs(
     const std::vector<MvsView>& views, const DaisyMvsOptions& options,
-    const std::vector<Eigen::Vector3d>& sparse_points = {});
+    const std::vector<Eigen::Vector3d>& sparse_points = {},
+    const DaisyMvsRun& run = {});
 
 // Fuses per-view depth maps (as RunDaisyMvs returns them) into one cloud,
 // keeping points inside the dilated masks of all views but

@@ -223,6 +223,60 @@ TEST(DaisyMvs, WritesOutputs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "stereo" / "fusion.cfg"));
 }
 
+TEST(DaisyMvs, SplitRunsFuseFromStoredMapsLikeOneRun) {
+  const SphereScene scene = MakeScene(12);
+  DaisyMvsOptions options;
+  options.stride = 8;
+  options.bounding_sphere_radius = 14;
+  const int n = static_cast<int>(scene.views.size());
+  const DaisyMvsResult whole = RunDaisyMvs(scene.views, options);
+
+  // Two processes each match half of the reference views into a store...
+  const ViewDepthStore store(testing::FreshTempDir("daisy_mvs_store"));
+  DaisyMvsRun part;
+  part.store = &store;
+  part.end_view = n / 2;
+  const DaisyMvsResult first = RunDaisyMvs(scene.views, options, {}, part);
+  EXPECT_TRUE(first.summary.partial);
+  EXPECT_EQ(first.summary.matched_views, n / 2);
+  EXPECT_TRUE(first.fused.empty());
+  part.first_view = n / 2;
+  part.end_view = -1;
+  EXPECT_EQ(RunDaisyMvs(scene.views, options, {}, part).summary.matched_views,
+            n - n / 2);
+  // ... and a last run over all views matches none and fuses the same cloud.
+  DaisyMvsRun last;
+  last.store = &store;
+  const DaisyMvsResult fused = RunDaisyMvs(scene.views, options, {}, last);
+  EXPECT_EQ(fused.summary.matched_views, 0) << fused.summary.Report();
+  EXPECT_EQ(fused.summary.reused_views, n);
+  ASSERT_EQ(fused.fused.size(), whole.fused.size());
+  EXPECT_EQ(fused.fused.points, whole.fused.points);
+
+  // Another matching option makes every stored map stale; `fresh` ignores
+  // them; a changed image makes its own map and its neighbours' stale.
+  DaisyMvsOptions other = options;
+  other.ratio_threshold = 1.3;
+  EXPECT_EQ(RunDaisyMvs(scene.views, other, {}, last).summary.reused_views, 0);
+  last.fresh = true;
+  EXPECT_EQ(RunDaisyMvs(scene.views, other, {}, last).summary.matched_views, n);
+  last.fresh = false;
+  std::vector<MvsView> edited = scene.views;
+  edited[0].gray = edited[0].gray.clone();
+  edited[0].gray.at<uchar>(90, 120) ^= 0xff;
+  const DaisyMvsSummary after_edit =
+      RunDaisyMvs(edited, other, {}, last).summary;
+  EXPECT_GT(after_edit.matched_views, 1);
+  EXPECT_LT(after_edit.matched_views, n);
+
+  // A part without a store, or out of range, is refused.
+  DaisyMvsRun no_store;
+  no_store.end_view = 2;
+  EXPECT_THROW(RunDaisyMvs(scene.views, options, {}, no_store), OptionError);
+  part.first_view = n + 1;
+  EXPECT_THROW(RunDaisyMvs(scene.views, options, {}, part), OptionError);
+}
+
 TEST(DaisyMvs, ColmapMapLayoutIsChannelPlanesRowByRow) {
   cv::Mat map(2, 3, CV_32FC3);
   for (int r = 0; r < 2; ++r)

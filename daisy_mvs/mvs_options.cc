@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/error.h"
 
@@ -16,6 +17,23 @@ DaisyOptions DaisyMvsOptions::DaisyForWidth(int width) const {
                                      kReferenceWidthPx)));
   }
   return chosen;
+}
+
+std::string DaisyMvsOptions::MatchingFingerprint() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "daisy " << daisy.radius << " " << daisy.rings << " "
+      << daisy.ring_samples << " " << daisy.orientations << " "
+      << daisy.pre_smoothing_sigma << " " << daisy.kernel_truncation << " "
+      << daisy.min_histogram_norm << " auto " << auto_daisy_radius
+      << " shading " << shading_removal_sigma << " neighbours "
+      << num_neighbours << " " << min_triangulation_angle_deg << " "
+      << max_triangulation_angle_deg << " stride " << stride << " samples "
+      << sample_step_px << " " << max_samples << " " << refinement_steps
+      << " score " << score_sigma << " " << ratio_threshold << " "
+      << second_best_exclusion << " consistency " << consistency_ground_px
+      << " " << min_consistent_pairs << " dilation " << mask_dilation_px;
+  return out.str();
 }
 
 bool DaisyMvsOptions::Check(std::string* error) const {

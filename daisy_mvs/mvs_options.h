@@ -91,6 +91,10 @@ struct DaisyMvsOptions {
   double descriptor_cache_gb = 3.0;
 
   bool Check(std::string* error) const;
+  // Every option a view's depth map depends on (not the cross-view filter,
+  // the carving or the cache), as text: stored depth maps are reused only
+  // under the same fingerprint. A new matching option must be added here.
+  std::string MatchingFingerprint() const;
 };
 
 }  // namespace ento3d

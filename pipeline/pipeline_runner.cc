@@ -128,6 +128,43 @@ void WriteLogHeader(const fs::path& log, const std::vector<std::string>& argv) {
   out << "$ " << JoinCommand(argv) << "\n";
 }
 
+// One part of a split densify (RunOptions::dense_part).
+RunSummary RunDensePart(const fs::path& folder,
+                        const std::vector<PlannedStep>& plan,
+                        const fs::path& executable, const std::string& part) {
+  const auto start = Clock::now();
+  auto densify = std::find_if(plan.begin(), plan.end(), [](const auto& step) {
+    return step.name == "densify";
+  });
+  Require(densify != plan.end() && densify->needed,
+          "run --dense-part: this folder's pipeline has no densify step",
+          densify != plan.end() ? " (" + densify->reason + ")" : "");
+  Require(densify->missing.empty(), "run --dense-part: ", densify->missing);
+  std::string slug = part;
+  std::replace(slug.begin(), slug.end(), '/', '_');
+  const fs::path log = folder / "logs" / ("densify_part_" + slug + ".log");
+  std::error_code ec;
+  fs::create_directories(log.parent_path(), ec);
+  WriteFileAtomically(log, "");
+  for (const std::vector<std::string>& command : densify->commands) {
+    std::vector<std::string> argv = {executable.string()};
+    for (const std::string& arg : command)
+      argv.push_back(WithFolder(arg, folder));
+    argv.insert(argv.end(), {"--part", part});
+    WriteLogHeader(log, argv);
+    const ChildResult result = RunChild(
+        argv, log, [](int) {}, 0.5);
+    Require(result.exit_code == 0, "run: densify part ", part,
+            " failed: ", FirstErrorLine(ReadFileToString(log)),
+            " (log: ", log.string(), ")");
+  }
+  RunSummary summary;
+  summary.state.state = "done";
+  summary.ran = 1;
+  summary.seconds = SecondsSince(start);
+  return summary;
+}
+
 }  // namespace
 
 bool RunOptions::Check(std::string* error) const {
@@ -143,6 +180,15 @@ bool RunOptions::Check(std::string* error) const {
                       ", or all)");
       return false;
     }
+  }
+  int k = 0, n = 0;
+  char tail = 0;
+  if (!dense_part.empty() &&
+      (std::sscanf(dense_part.c_str(), "%d/%d%c", &k, &n, &tail) != 2 ||
+       n < 1 || k < 1 || k > n)) {
+    *error = StrCat("--dense-part ", dense_part,
+                    ": give K/N with 1 <= K <= N, e.g. 2/4");
+    return false;
   }
   const auto& names = PipelineStepNames();
   if (!from.empty() && !until.empty() &&
@@ -198,6 +244,8 @@ RunSummary RunPipeline(const fs::path& folder, const PipelineConfig& config,
   const fs::path executable = options.executable.empty()
                                   ? CurrentExecutable()
                                   : fs::path(options.executable);
+  if (!options.dense_part.empty())
+    return RunDensePart(folder, plan, executable, options.dense_part);
   const bool force_all = std::count(options.force.begin(), options.force.end(),
                                     std::string("all")) > 0;
 

@@ -26,6 +26,11 @@ struct RunOptions {
   bool check_only = false;
   // The ento3d executable that runs the steps ("": this one).
   std::string executable;
+  // "K/N": run only the densify step's command with `--part K/N` (its
+  // configured options, so the maps it stores are the ones the full run
+  // reuses), logging to logs/densify_part_K_of_N.log and writing no stamp
+  // or run state: one task of a densify split over a Slurm array.
+  std::string dense_part;
   // Test hook (ENTO3D_TEST_KILL_AT): SIGKILL the runner and its child once
   // this step has started writing its outputs (or has just finished).
   std::string kill_at;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "core/atomic_file.h"
@@ -112,6 +113,40 @@ TEST(BatchSlurm, CollectionThroughJobArraysThenOnlyTheFailedOneAgain) {
   EXPECT_EQ(final_status.exit_code, 0) << final_status.out << final_status.err;
   EXPECT_NE(final_status.out.find("4 done"), std::string::npos)
       << final_status.out;
+}
+
+TEST(BatchSlurm, DensifySplitOverArrayTasksIsFusedByTheLastJob) {
+  RequireCluster();
+  const fs::path collection = testing::FreshTempDir("batch_split") / "big";
+  const fs::path specimen = collection / "beetle";
+  const testing::CliResult synth = RunEnto3d(
+      {"synth", "--out", specimen.string(), "--views", "2x8", "--width", "240",
+       "--height", "180", "--slices", "1", "--with-masks"});
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  {
+    std::ofstream rig(specimen / "rig.yaml", std::ios::app);
+    rig << "\npipeline:\n  refine: {refiner: none}\n  densify: {stride: 2}\n";
+  }
+  const testing::CliResult submit =
+      RunEnto3d({"batch", "submit", collection.string(), "--cpus", "1",
+                 "--mem-gb", "1", "--time", "00:10:00", "--dense-parts", "2",
+                 "--run-arg", "--until", "--run-arg", "densify"});
+  ASSERT_EQ(submit.exit_code, 0) << submit.out << submit.err;
+  EXPECT_NE(submit.out.find("(stage 2)"), std::string::npos) << submit.out;
+  const testing::CliResult status = WaitForCollection(collection);
+  EXPECT_EQ(status.exit_code, 0) << status.out << status.err;
+  EXPECT_NE(status.out.find("1 done"), std::string::npos) << status.out;
+  // Each part matched half of the 16 views; the last job matched none and
+  // fused all of them from the stored maps.
+  for (const char* part : {"densify_part_1_2.log", "densify_part_2_2.log"}) {
+    const std::string log = ReadFileToString(specimen / "logs" / part);
+    EXPECT_NE(log.find("8 views matched"), std::string::npos) << part << log;
+  }
+  const std::string densify = ReadFileToString(specimen / "logs/densify.log");
+  EXPECT_NE(densify.find("0 views matched, 16 stored maps reused"),
+            std::string::npos)
+      << densify;
+  EXPECT_TRUE(fs::exists(specimen / "dense" / "fused.ply"));
 }
 
 }  // namespace
