@@ -4,6 +4,7 @@ add_library(ento3d_sfm
   adjustment_report.cc
   prior_bundle_adjustment.cc
   rig_bundle_adjustment.cc
+  rig_view_cost.cc
   solver_setup.cc
   feature_detection.cc
   feature_matching.cc
@@ -22,6 +23,8 @@ target_link_libraries(ento3d_sfm PUBLIC opencv_imgproc opencv_features2d
 ento3d_add_test(sfm rig_bundle_adjustment SOURCES rig_bundle_adjustment_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test.cc synthetic_tracks.cc
+                LIBS ento3d_sfm)
+ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)

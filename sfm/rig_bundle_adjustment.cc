@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "core/logging.h"
 #include "core/rig_config_io.h"
 #include "sfm/bundle_costs.h"
+#include "sfm/rig_view_cost.h"
 #include "sfm/solver_setup.h"
 
 namespace ento3d {
@@ -151,6 +153,8 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   const bool corrections = options.per_view_rotation_sigma_deg > 0;
   std::map<image_t, Correction> correction;
 
+  // Declared before the problem, whose cost functions point into it.
+  std::map<image_t, std::unique_ptr<RigViewPose>> view_poses;
   ceres::Problem problem;
   std::vector<point3D_t> point_ids;
   for (const auto& [pid, unused] : reconstruction->points3D())
@@ -166,8 +170,8 @@ RigBundleAdjustmentSummary RigBundleAdjust(
       VisitCameraModel(camera.model_id, [&](auto m) {
         using Model = decltype(m);
         using Cost = RigReprojectionCost<Model>;
-        Cost* cost = new Cost(xy, v.tilt_deg, v.pan_deg, slice, 1.0);
         if (corrections) {
+          Cost* cost = new Cost(xy, v.tilt_deg, v.pan_deg, slice, 1.0);
           auto* f =
               new ceres::AutoDiffCostFunction<Cost, 2, kNumRigGeometryParams,
                                               Model::kNumParams, 3, 6>(cost);
@@ -177,9 +181,10 @@ RigBundleAdjustmentSummary RigBundleAdjust(
               f, MakeLoss(options.loss, options.loss_scale_px), geometry.data(),
               camera.params.data(), point.xyz.data(), c.data());
         } else {
-          auto* f =
-              new ceres::AutoDiffCostFunction<Cost, 2, kNumRigGeometryParams,
-                                              Model::kNumParams, 3>(cost);
+          std::unique_ptr<RigViewPose>& pose = view_poses[e.image_id];
+          if (!pose)
+            pose = std::make_unique<RigViewPose>(v.tilt_deg, v.pan_deg, slice);
+          auto* f = new RigViewReprojectionCost<Model>(pose.get(), xy, 1.0);
           problem.AddResidualBlock(
               f, MakeLoss(options.loss, options.loss_scale_px), geometry.data(),
               camera.params.data(), point.xyz.data());
