@@ -14,7 +14,9 @@ add_executable(stacking_bench stacking_bench.cc)
 target_link_libraries(stacking_bench PRIVATE ento3d_stacking ento3d_synth OpenMP::OpenMP_CXX)
 add_executable(mesh_quality_bench mesh_quality_bench.cc mesh_quality_truth.cc mesh_raster.cc)
 target_link_libraries(mesh_quality_bench PRIVATE ento3d_mesh ento3d_synth OpenMP::OpenMP_CXX)
-add_executable(refine_bench refine_bench.cc)
+# The synthetic tracks of sfm's tests express the true rig in the
+# parameters the adjustment estimates.
+add_executable(refine_bench refine_bench.cc ${PROJECT_SOURCE_DIR}/sfm/synthetic_tracks.cc)
 target_link_libraries(refine_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3d_synth)
 add_executable(usfm_bench usfm_bench.cc)
 target_link_libraries(usfm_bench PRIVATE ento3d_sfm ento3d_colmap_bridge ento3d_synth)

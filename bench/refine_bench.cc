@@ -32,6 +32,7 @@
 #include "core/rig_config_io.h"
 #include "sfm/prior_bundle_adjustment.h"
 #include "sfm/rig_bundle_adjustment.h"
+#include "sfm/synthetic_tracks.h"
 #include "synth/pose_metrics.h"
 #include "synth/specimen_folder.h"
 #include "synth/truth_io.h"
@@ -233,21 +234,39 @@ int main(int argc, char** argv) {
         "\nrig parameters (rig refiner; pan zero offset, pan axis offset z "
         "and distance are gauge and held; tilt zero offset and camera "
         "offset are absorbed by equivalent parameters):\n"
-        "| parameter | nominal | true | estimated | std dev | |est-true|/std "
-        "|\n|---|---|---|---|---|---|\n");
+        "| parameter | nominal | true | true, equivalent | estimated | std "
+        "dev | |est-equivalent|/std |\n|---|---|---|---|---|---|---|\n");
     const auto nominal_p = PackRigGeometry(nominal.geometry);
     const auto true_p = PackRigGeometry(true_rig.geometry);
     const auto est_p = PackRigGeometry(rig_summary.geometry);
+    // The true rig in the estimated parameters: the same adjustment from
+    // the nominal rig on noise-free tracks of the true rig. Held parameters
+    // (tilt zero offset, camera offset) are absorbed the same way, so the
+    // estimate is compared with what it can recover.
+    Reconstruction exact =
+        testing::MakeObservedScene(RigModel(true_rig), 2000, 0.0, 7);
+    for (auto& [id, image] : exact.images()) {
+      image.cam_from_world =
+          RigModel(nominal).CamFromWorld(RigModel(nominal).views()[id - 1]);
+    }
+    exact.camera(exact.cameras().begin()->first) =
+        RigModel(nominal).MakeCamera();
+    RigBundleAdjustmentOptions exact_options;
+    exact_options.compute_covariance = false;
+    const RigBundleAdjustmentSummary equivalent =
+        RigBundleAdjust(RigModel(nominal), exact_options, &exact);
+    const auto equivalent_p = PackRigGeometry(equivalent.geometry);
     for (int i = 0; i < kNumRigGeometryParams; ++i) {
       if (nominal_p[i] == true_p[i] && !rig_summary.geometry_refined[i])
         continue;
       const double sd = rig_summary.geometry_stddev[i];
       std::printf(
-          "| %s%s | %.5g | %.5g | %.5g | %.2g | %s |\n",
+          "| %s%s | %.5g | %.5g | %.5g | %.5g | %.2g | %s |\n",
           RigGeometryParamName(i),
           rig_summary.geometry_refined[i] ? "" : " (held)", nominal_p[i],
-          true_p[i], est_p[i], sd,
-          sd > 0 ? std::to_string(std::abs(est_p[i] - true_p[i]) / sd).c_str()
+          true_p[i], equivalent_p[i], est_p[i], sd,
+          sd > 0 ? std::to_string(std::abs(est_p[i] - equivalent_p[i]) / sd)
+                       .c_str()
                  : "-");
     }
     const double true_f = ReadPosesJson(folder / "truth/poses.json")
@@ -255,13 +274,14 @@ int main(int argc, char** argv) {
                               .begin()
                               ->second.params[0];
     std::printf(
-        "| focal (px) | %.5g | %.5g | %.5g | %.2g | %.2f |\n",
+        "| focal (px) | %.5g | %.5g | %.5g | %.5g | %.2g | %.2f |\n",
         RigModel(nominal).MakeCamera().params[0], true_f,
-        rig_summary.camera_params[0],
+        equivalent.camera_params[0], rig_summary.camera_params[0],
         rig_summary.camera_stddev.empty() ? 0.0 : rig_summary.camera_stddev[0],
         rig_summary.camera_stddev.empty() || rig_summary.camera_stddev[0] <= 0
             ? 0.0
-            : std::abs(rig_summary.camera_params[0] - true_f) /
+            : std::abs(rig_summary.camera_params[0] -
+                       equivalent.camera_params[0]) /
                   rig_summary.camera_stddev[0]);
     std::printf("\npeak memory %.0f MiB (this process or one colmap step)\n",
                 PeakRssMiB(true));
