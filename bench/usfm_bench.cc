@@ -8,7 +8,9 @@
 //
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
+//              [--no-pair-loops] [--loop-deg 5]
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
+// USFM_BENCH_PER_IMAGE=1 in the environment prints each image's errors.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -47,6 +49,8 @@ struct Args {
   std::string work = "/tmp/usfm_bench";
   int runs = 1;
   int partners = 6;
+  bool pair_loops = true;
+  double loop_deg = 0;  // 0: the default
   bool colmap = true, truth = true, guess_focal = false;
 };
 
@@ -54,12 +58,19 @@ struct Row {
   std::string method;
   size_t images = 0, registered = 0, points = 0, parts = 0;
   double reprojection_px = 0, rotation_mean_deg = NAN, rotation_max_deg = NAN;
+  double rotation_median_deg = NAN, centre_median_mm = NAN, centre_max_mm = NAN;
   std::vector<double> extract_s, match_s, map_s, total_s;
   std::vector<double> cpu_s;  // user + system CPU seconds of the whole run
   double peak_mb = 0;
 };
 
 void Score(const Reconstruction& model, const Reconstruction* truth, Row* row) {
+  if (std::getenv("USFM_BENCH_PER_IMAGE"))
+    for (const auto& [id, image] : model.images()) {
+      const Eigen::Vector3d c = image.ProjectionCentre();
+      std::fprintf(stderr, "centre: %s %.4f %.4f %.4f\n", image.name.c_str(),
+                   c.x(), c.y(), c.z());
+    }
   Reconstruction copy = model;
   row->reprojection_px = copy.UpdateReprojectionErrors();
   row->registered = model.images().size();
@@ -70,6 +81,13 @@ void Score(const Reconstruction& model, const Reconstruction* truth, Row* row) {
   const PoseMetrics metrics = EvaluatePoses(model, *truth, {}, options);
   row->rotation_mean_deg = metrics.rotation_deg.mean;
   row->rotation_max_deg = metrics.rotation_deg.max;
+  row->rotation_median_deg = metrics.rotation_deg.median;
+  row->centre_median_mm = metrics.centre_mm.median;
+  row->centre_max_mm = metrics.centre_mm.max;
+  if (std::getenv("USFM_BENCH_PER_IMAGE"))
+    for (const ImagePoseError& e : metrics.images)
+      std::fprintf(stderr, "per image: %s rotation %.3f deg centre %.2f mm\n",
+                   e.name.c_str(), e.rotation_deg, e.centre_mm);
 }
 
 const Reconstruction& Largest(const std::vector<SfmPart>& parts) {
@@ -91,6 +109,8 @@ void RunOurs(const Args& args, const std::vector<fs::path>& images,
              const Camera* camera, const Reconstruction* truth, Row* row) {
   SequenceSfmOptions options;
   options.pairs.preselect_partners = args.partners;
+  options.check_pair_loops = args.pair_loops;
+  if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   for (int run = 0; run < args.runs; ++run) {
     const auto start = Clock::now();
     const double cpu = CpuSeconds(RUSAGE_SELF);
@@ -154,15 +174,17 @@ void RunColmap(const Args& args, const Reconstruction* truth, Row* row) {
 void Print(const std::vector<Row>& rows) {
   std::printf(
       "\n| method | images | registered | parts | points | reproj px | "
-      "rot mean deg | rot max deg | extract s | match s | map s | total s | "
-      "CPU s | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      "---|\n");
+      "rot median deg | rot mean deg | rot max deg | centre median mm | "
+      "centre max mm | extract s | match s | map s | total s | CPU s | "
+      "peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "---|---|\n");
   for (const Row& r : rows)
     std::printf(
-        "| %s | %zu | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.1f | "
-        "%.1f | %.1f | %.1f | %.1f | %.0f |\n",
+        "| %s | %zu | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | "
+        "%.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
         r.method.c_str(), r.images, r.registered, r.parts, r.points,
-        r.reprojection_px, r.rotation_mean_deg, r.rotation_max_deg,
+        r.reprojection_px, r.rotation_median_deg, r.rotation_mean_deg,
+        r.rotation_max_deg, r.centre_median_mm, r.centre_max_mm,
         Median(r.extract_s), Median(r.match_s), Median(r.map_s),
         Median(r.total_s), Median(r.cpu_s), r.peak_mb);
   std::printf(
@@ -194,6 +216,10 @@ int main(int argc, char** argv) {
       args.runs = std::stoi(next());
     else if (a == "--partners")
       args.partners = std::stoi(next());
+    else if (a == "--no-pair-loops")
+      args.pair_loops = false;
+    else if (a == "--loop-deg")
+      args.loop_deg = std::stod(next());
     else if (a == "--no-colmap")
       args.colmap = false;
     else if (a == "--no-truth")
@@ -229,6 +255,7 @@ int main(int argc, char** argv) {
       const cv::Mat first = ReadImage(images.at(0), ImageReadMode::kGray);
       middlebury.width = first.cols;
       middlebury.height = first.rows;
+      middlebury.scale = 1000;  // metres to mm, for the centre errors
       truth =
           std::make_unique<Reconstruction>(ReadMiddleburyPar(par, middlebury));
     }

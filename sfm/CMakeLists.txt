@@ -27,5 +27,6 @@ ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test
 ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)

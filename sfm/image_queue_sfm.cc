@@ -90,7 +90,7 @@ class PartBuilder {
                        normalised_[start + d][j].y());
       }
       cv::Mat mask;
-      const double threshold = options_.max_reprojection_px / Focal();
+      const double threshold = options_.init_max_error_px / Focal();
       cv::Mat e = cv::findEssentialMat(a, b, 1.0, cv::Point2d(0, 0), cv::RANSAC,
                                        0.999, threshold, mask);
       if (e.rows != 3 || e.cols != 3) {
@@ -128,6 +128,8 @@ class PartBuilder {
       }
     }
     if (best_other < 0) return false;
+    LogDebug("sfm: initial pair ", views_[start].name, " ",
+             views_[best_other].name, " with ", best_count, " points");
     poses_[start] = Rigid3();
     poses_[best_other] = best_pose;
     order_ = {start, best_other};
@@ -177,6 +179,8 @@ class PartBuilder {
     cv::cv2eigen(r, rotation);
     cv::cv2eigen(tvec, translation);
     poses_[view] = Rigid3(Eigen::Quaterniond(rotation), translation);
+    LogDebug("sfm: registered ", views_[view].name, " from ", inliers.rows,
+             " of ", object.size(), " points");
     order_.push_back(view);
     TriangulateView(view);
     ++since_adjustment_;
@@ -423,9 +427,10 @@ bool ImageQueueSfmOptions::Check(std::string* error) const {
                " >= 1, part images ", min_part_images, " >= 2");
     return false;
   }
-  if (!(max_reprojection_px > 0) || !(init_min_angle_deg >= 0) ||
-      !(min_triangulation_angle_deg >= 0)) {
+  if (!(max_reprojection_px > 0) || !(init_max_error_px > 0) ||
+      !(init_min_angle_deg >= 0) || !(min_triangulation_angle_deg >= 0)) {
     *error = StrCat("reprojection threshold ", max_reprojection_px,
+                    " px and initial pair threshold ", init_max_error_px,
                     " px must be > 0 and angles ", init_min_angle_deg, ", ",
                     min_triangulation_angle_deg, " degrees >= 0");
     return false;
@@ -529,6 +534,9 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
     LogInfo("sfm part ", result.name, ": ", images.size(), " images (",
             result.first_image, " .. ", result.last_image, "), ",
             result.reconstruction.points3D().size(), " points");
+    std::string members;
+    for (const auto& [id, image] : images) members += " " + image.name;
+    LogDebug("sfm part ", result.name, ":", members);
     summary.parts.push_back(std::move(result));
   }
   for (int v = 0; v < num_views; ++v)

@@ -55,6 +55,12 @@ struct ImageQueueSfmOptions {
   int init_max_partners = 6;
   // Median triangulation angle the initial pair needs (degrees).
   double init_min_angle_deg = 2.0;
+  // RANSAC threshold of the initial pair's essential matrix (pixels). Keep
+  // it tight: with a narrow field of view and a small baseline, a loose one
+  // lets the depth-reversed (Necker) solution fit as many points, and the
+  // whole model then grows flipped (templeRing: 150 degrees off at 4 px,
+  // 0.4 at 1 px).
+  double init_max_error_px = 1.0;
   // Observations above this reprojection error (pixels) are not used.
   double max_reprojection_px = 4.0;
   // Points seen under a smaller angle are not triangulated (degrees).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -12,8 +13,8 @@ namespace {
 
 constexpr int kWidth = 640, kHeight = 480;
 
-Camera TestCamera() {
-  return Camera::FromFocalLength(CameraModelId::kSimplePinhole, 600, kWidth,
+Camera TestCamera(double focal = 600) {
+  return Camera::FromFocalLength(CameraModelId::kSimplePinhole, focal, kWidth,
                                  kHeight);
 }
 
@@ -45,11 +46,12 @@ struct SyntheticScene {
 // shuffled order); pairs within `window` are matched by the true
 // correspondences, except across `break_after` (no overlap there).
 SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
-                         int break_after, unsigned seed) {
+                         int break_after, unsigned seed, double focal = 600,
+                         double half_size = 1, double noise_px = 0.3) {
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> cube(-1, 1);
-  std::normal_distribution<double> noise(0, 0.3);
-  const Camera camera = TestCamera();
+  std::uniform_real_distribution<double> cube(-half_size, half_size);
+  std::normal_distribution<double> noise(0, noise_px);
+  const Camera camera = TestCamera(focal);
   std::vector<Eigen::Vector3d> points(1500);
   for (auto& p : points)
     p = Eigen::Vector3d(cube(random), cube(random), cube(random));
@@ -155,6 +157,33 @@ TEST(ImageQueueSfmTest, ABrokenSequenceYieldsItsParts) {
   EXPECT_EQ(summary.parts[0].last_image, "view105.png");
   EXPECT_EQ(summary.parts[1].first_image, "view106.png");
   EXPECT_LT(MaxRotationErrorDeg(summary.parts[1].reconstruction, scene), 0.3);
+}
+
+// templeRing's failure: a narrow field of view (f = 1520 px on 640 x 480)
+// onto a small object, a small step between views and a 4 px threshold on
+// the initial pair's essential matrix let the depth-reversed (Necker)
+// solution win, and the whole model grew flipped. The tight default keeps
+// it right.
+TEST(ImageQueueSfmTest, NarrowFieldOfViewDoesNotStartFlipped) {
+  const double focal = 1520;
+  for (const auto& [step_deg, seed] : {std::pair<double, unsigned>{7.7, 2},
+                                       std::pair<double, unsigned>{3.0, 1}}) {
+    SCOPED_TRACE(StrCat("step ", step_deg, " seed ", seed));
+    const SyntheticScene scene =
+        MakeScene(ArcPoses(10, step_deg, -40), 3, 100, seed, focal, 0.2, 0.5);
+    const ImageQueueSfmSummary summary =
+        RunImageQueueSfm(TestCamera(focal), scene.views, scene.pairs, {});
+    ASSERT_EQ(summary.parts.size(), 1u);
+    EXPECT_EQ(summary.parts[0].reconstruction.images().size(), 10u);
+    EXPECT_LT(MaxRotationErrorDeg(summary.parts[0].reconstruction, scene), 0.5);
+    // The old threshold reaches the failure (so the scene does test it).
+    ImageQueueSfmOptions loose;
+    loose.init_max_error_px = 4;
+    const ImageQueueSfmSummary flipped =
+        RunImageQueueSfm(TestCamera(focal), scene.views, scene.pairs, loose);
+    ASSERT_FALSE(flipped.parts.empty());
+    EXPECT_GT(MaxRotationErrorDeg(flipped.parts[0].reconstruction, scene), 90);
+  }
 }
 
 TEST(ImageQueueSfmTest, RejectsBadInput) {

@@ -1,7 +1,11 @@
 #include "sfm/pair_selection.h"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <set>
+
+#include <Eigen/Geometry>
 
 #include "core/error.h"
 
@@ -65,6 +69,52 @@ std::vector<std::pair<int, int>> SelectPairs(
     }
   }
   return {pairs.begin(), pairs.end()};
+}
+
+bool PairConsistencyOptions::Check(std::string* error) const {
+  if (!(max_loop_deg > 0 && max_loop_deg < 180) || min_unchecked_inliers < 0) {
+    *error = StrCat("pair loop check: angle ", max_loop_deg,
+                    " degrees must be in (0, 180) and unchecked inliers ",
+                    min_unchecked_inliers, " >= 0");
+    return false;
+  }
+  return true;
+}
+
+std::vector<bool> ConsistentPairs(const std::vector<PairGeometry>& pairs,
+                                  const PairConsistencyOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  // to[a][b]: rotation from a's frame to b's, both directions.
+  std::map<int, std::map<int, Eigen::Matrix3d>> to;
+  for (const PairGeometry& p : pairs) {
+    Require(p.a != p.b, "pair loop check: pair of view ", p.a, " with itself");
+    to[p.a][p.b] = p.b_from_a;
+    to[p.b][p.a] = p.b_from_a.transpose();
+  }
+  const double max_angle = options.max_loop_deg * M_PI / 180.0;
+  std::vector<bool> keep(pairs.size(), false);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const PairGeometry& p = pairs[k];
+    const auto& from_a = to[p.a];
+    const auto& from_b = to[p.b];
+    bool in_triangle = false;
+    for (const auto& [c, c_from_a] : from_a) {
+      const auto bc = from_b.find(c);
+      if (c == p.b || bc == from_b.end()) continue;
+      in_triangle = true;
+      // a -> b -> c should equal a -> c.
+      const Eigen::Matrix3d loop =
+          c_from_a.transpose() * bc->second * p.b_from_a;
+      const double angle = Eigen::AngleAxisd(loop).angle();
+      if (std::abs(angle) <= max_angle) {
+        keep[k] = true;
+        break;
+      }
+    }
+    if (!in_triangle) keep[k] = p.inliers >= options.min_unchecked_inliers;
+  }
+  return keep;
 }
 
 }  // namespace ento3d

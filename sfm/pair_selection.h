@@ -2,12 +2,17 @@
 // sequence), optionally the ends of a closed ring, and optionally the
 // partners a cheap preselection finds among all pairs by matching only the
 // strongest few features of each image (so that revisits and unordered
-// sets are matched without the cost of exhaustive matching).
+// sets are matched without the cost of exhaustive matching); and, after
+// verification, which pairs to trust: loops of relative rotations must
+// close, so that pairs matched on repeated or symmetric texture (which pass
+// an epipolar check with many inliers) do not tie far-apart views together.
 #pragma once
 
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "sfm/feature_detection.h"
 #include "sfm/feature_matching.h"
@@ -33,5 +38,36 @@ struct PairSelectionOptions {
 std::vector<std::pair<int, int>> SelectPairs(
     const std::vector<ImageFeatures>& features,
     const PairSelectionOptions& options);
+
+// A verified pair as the loop check sees it.
+struct PairGeometry {
+  int a = 0;
+  int b = 0;
+  int inliers = 0;
+  // Rotation from a's camera frame to b's (from the essential matrix).
+  Eigen::Matrix3d b_from_a = Eigen::Matrix3d::Identity();
+};
+
+struct PairConsistencyOptions {
+  // A triangle of pairs (a, b), (b, c), (a, c) is consistent when its
+  // composed rotation is within this angle of the identity (degrees).
+  // Loose on purpose: with a narrow field of view, rotations from essential
+  // matrices of right pairs are off by up to ~30 degrees now and then
+  // (templeRing), and dropping right pairs (above all loop closures) costs
+  // more accuracy than it gains; pairs matched on repeated texture are off
+  // by far more, or lie in no triangle and are weak.
+  double max_loop_deg = 25.0;
+  // A pair in no triangle cannot be checked; it is kept only with this many
+  // inliers (weak unchecked pairs are mostly chance matches).
+  int min_unchecked_inliers = 40;
+  bool Check(std::string* error) const;
+};
+
+// Per pair, whether to keep it: a pair in at least one triangle is kept
+// when one of its triangles is consistent (a wrong pair spoils all of its
+// triangles, a right one only those with a wrong pair); a pair in none
+// needs min_unchecked_inliers. Pairs must be distinct with a != b.
+std::vector<bool> ConsistentPairs(const std::vector<PairGeometry>& pairs,
+                                  const PairConsistencyOptions& options);
 
 }  // namespace ento3d

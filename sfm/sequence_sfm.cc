@@ -4,6 +4,8 @@
 #include <functional>
 #include <map>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -30,12 +32,40 @@ size_t PixelHash(const cv::Mat& image) {
   return hash;
 }
 
+// Rotation from a's camera frame to b's of a verified pair, from its
+// essential matrix (estimated here from the normalised inliers when the
+// pair was verified by a fundamental matrix).
+Eigen::Matrix3d RotationOfPair(const std::vector<Eigen::Vector2d>& a,
+                               const std::vector<Eigen::Vector2d>& b,
+                               const VerifiedPair& pair, bool essential,
+                               double threshold) {
+  std::vector<cv::Point2d> pa, pb;
+  for (const auto& [i, j] : pair.inliers) {
+    pa.emplace_back(a[i].x(), a[i].y());
+    pb.emplace_back(b[j].x(), b[j].y());
+  }
+  cv::Mat e;
+  if (essential) {
+    cv::eigen2cv(pair.model, e);
+  } else {
+    e = cv::findEssentialMat(pa, pb, 1.0, cv::Point2d(0, 0), cv::RANSAC, 0.999,
+                             threshold);
+    if (e.rows < 3) return Eigen::Matrix3d::Identity();
+    e = e.rowRange(0, 3);
+  }
+  cv::Mat r, t;
+  cv::recoverPose(e, pa, pb, r, t);
+  Eigen::Matrix3d rotation;
+  cv::cv2eigen(r, rotation);
+  return rotation;
+}
+
 }  // namespace
 
 bool SequenceSfmOptions::Check(std::string* error) const {
   if (!features.Check(error) || !matching.Check(error) ||
       !verify.Check(error) || !sfm.Check(error) || !key_images.Check(error) ||
-      !pairs.Check(error))
+      !pairs.Check(error) || !pair_loops.Check(error))
     return false;
   if (!(focal_guess_factor > 0.1 && focal_guess_factor < 10)) {
     *error = StrCat("focal guess factor ", focal_guess_factor,
@@ -155,6 +185,7 @@ SequenceSfmSummary RunSequenceSfm(
     for (const Eigen::Vector2d& xy : views[i].keypoints)
       normalised[i].push_back(start_camera.CamFromImg(xy));
   std::vector<SfmPairMatches> pairs;
+  std::vector<PairGeometry> geometry;
   {
     Progress progress("sfm matching", static_cast<long>(pair_list.size()));
     for (const auto& [a, b] : pair_list) {
@@ -174,9 +205,38 @@ SequenceSfmSummary RunSequenceSfm(
         ++summary.verified_pairs;
         summary.verified_matches += static_cast<long>(verified.inliers.size());
         pairs.push_back({a, b, verified.inliers});
+        if (options.check_pair_loops)
+          geometry.push_back(
+              {a, b, static_cast<int>(verified.inliers.size()),
+               RotationOfPair(
+                   normalised[a], normalised[b], verified,
+                   options.verify.model == VerificationModel::kEssential,
+                   options.verify.max_error_px /
+                       start_camera.MeanFocalLength())});
       }
       progress.Advance();
     }
+  }
+  if (options.check_pair_loops) {
+    const std::vector<bool> keep =
+        ConsistentPairs(geometry, options.pair_loops);
+    std::vector<SfmPairMatches> kept;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      if (keep[k]) {
+        kept.push_back(std::move(pairs[k]));
+        continue;
+      }
+      ++summary.inconsistent_pairs;
+      summary.verified_matches -= static_cast<long>(pairs[k].matches.size());
+      LogDebug("sfm: dropping pair ", views[pairs[k].a].name, " ",
+               views[pairs[k].b].name, " (", pairs[k].matches.size(),
+               " inliers): no loop of pairs confirms its rotation");
+    }
+    summary.verified_pairs -= summary.inconsistent_pairs;
+    if (summary.inconsistent_pairs > 0)
+      LogInfo("sfm: dropped ", summary.inconsistent_pairs, " of ", pairs.size(),
+              " verified pairs that no loop confirms");
+    pairs = std::move(kept);
   }
   summary.matching_seconds = Seconds(clock);
 

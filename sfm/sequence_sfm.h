@@ -26,6 +26,10 @@ struct SequenceSfmOptions {
   bool select_key_images = false;
   // Which key image pairs are matched.
   PairSelectionOptions pairs;
+  // Drop verified pairs whose relative rotation no loop of pairs confirms
+  // (repeated or symmetric texture, e.g. opposite sides of a ring).
+  bool check_pair_loops = true;
+  PairConsistencyOptions pair_loops;
   // Focal length guess in pixels when `camera` is not given: this factor
   // times the larger image side.
   double focal_guess_factor = 1.2;
@@ -41,6 +45,7 @@ struct SequenceSfmSummary {
   long verified_matches = 0;                  // over all pairs
   int verified_pairs = 0;
   int tried_pairs = 0;
+  int inconsistent_pairs = 0;  // verified but dropped by the loop check
   double feature_seconds = 0, matching_seconds = 0, sfm_seconds = 0;
 };
 
