@@ -21,3 +21,6 @@ target_link_libraries(refine_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3
 add_executable(usfm_bench usfm_bench.cc)
 target_link_libraries(usfm_bench PRIVATE ento3d_sfm ento3d_colmap_bridge ento3d_synth)
 target_compile_definitions(usfm_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")
+add_executable(refine_temple_bench refine_temple_bench.cc)
+target_link_libraries(refine_temple_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3d_synth)
+target_compile_definitions(refine_temple_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")

@@ -3,6 +3,8 @@
 // (colmap_bridge); the adjustment is colmap's bundle_adjuster (--refiner
 // colmap) or sfm's rig-model or pose-prior adjustment (--refiner rig|prior)
 // on the tracks colmap triangulated. This file only wires the two.
+// Without rig.yaml the poses refined are a given model's (FOLDER/sparse,
+// e.g. from `ento3d import middlebury`); only colmap and prior apply then.
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -66,15 +68,23 @@ ReconstructionAdjuster PriorAdjuster(const fs::path& prior_model,
 
 void RunRefine(RefineCommandOptions options) {
   const fs::path folder(options.folder);
-  const RigConfig rig = LoadRigConfig(folder / "rig.yaml");
+  std::error_code ec;
+  const bool has_rig = fs::is_regular_file(folder / "rig.yaml", ec);
+  Require<OptionError>(has_rig || options.refiner != "rig", folder.string(),
+                       ": --refiner rig needs rig.yaml (it estimates the "
+                       "rig's parameters); without a rig use --refiner "
+                       "colmap or prior");
+  const RigConfig rig =
+      has_rig ? LoadRigConfig(folder / "rig.yaml") : RigConfig{};
   ColmapRefineOptions colmap = options.colmap;
   colmap.refiner_name = options.refiner;
   if (options.text) colmap.output_format = ModelFormat::kText;
   colmap.refine_focal_length = !options.fix_focal;
   options.rig.refine_focal_length = !options.fix_focal;
   options.prior.refine_focal_length = !options.fix_focal;
-  options.prior.rotation_sigma_deg = rig.uncertainty.rotation_deg;
-  options.prior.position_sigma_mm = rig.uncertainty.position_mm;
+  const RigUncertainty& sigmas = has_rig ? rig.uncertainty : colmap.uncertainty;
+  options.prior.rotation_sigma_deg = sigmas.rotation_deg;
+  options.prior.position_sigma_mm = sigmas.position_mm;
 
   ReconstructionAdjuster adjuster;
   RigBundleAdjustmentSummary rig_summary;
@@ -108,11 +118,13 @@ void AddRefineCommand(CLI::App& app) {
   ColmapRefineOptions& c = options->colmap;
   CLI::App* cmd = app.add_subcommand(
       "refine",
-      "Refine the rig poses against the images: COLMAP features, "
-      "rig-neighbour matching, triangulation from the priors, bundle "
-      "adjustment (colmap's, or the rig-model / pose-prior one) -> sparse/");
+      "Refine the rig poses (or, without rig.yaml, given poses in sparse/) "
+      "against the images: COLMAP features, matching of neighbouring "
+      "views, triangulation from the priors, bundle adjustment (colmap's, "
+      "or the rig-model / pose-prior one) -> sparse/");
   cmd->add_option("folder", options->folder,
-                  "Specimen folder with rig.yaml, images/ and masks/")
+                  "Specimen folder with rig.yaml, images/ and masks/; or, "
+                  "without a rig, images/ and the prior poses in sparse/")
       ->required();
   cmd->add_option("--refiner", options->refiner,
                   "colmap: colmap's bundle_adjuster; rig: estimate the rig's "
@@ -133,6 +145,20 @@ void AddRefineCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tilt-neighbours", c.pairs.tilt_neighbours,
                   "Tilt rows matched above and below")
+      ->capture_default_str();
+  cmd->add_option("--nearest-views", c.prior_pairs.nearest,
+                  "Without a rig: images matched with each image (nearest "
+                  "prior viewing directions)")
+      ->capture_default_str();
+  cmd->add_option("--priors", c.priors,
+                  "Without a rig: the prior model (default: FOLDER/sparse)");
+  cmd->add_option("--rotation-sigma", c.uncertainty.rotation_deg,
+                  "Without a rig: prior rotation standard deviation, degrees "
+                  "(rig.yaml's uncertainty otherwise)")
+      ->capture_default_str();
+  cmd->add_option("--position-sigma", c.uncertainty.position_mm,
+                  "Without a rig: prior centre standard deviation, in the "
+                  "priors' units")
       ->capture_default_str();
   cmd->add_option("--peak-threshold", c.features.peak_threshold,
                   "SIFT peak threshold (colmap's default 0.0067)")

@@ -15,6 +15,7 @@ add_library(ento3d_colmap_bridge
   model_io.cc
   model_text.cc
   npz.cc
+  prior_pairs.cc
   projection_matrix.cc
   reconstruction_ply.cc
   refine_summary.cc
@@ -34,6 +35,8 @@ ento3d_add_test(colmap_bridge colmap_runner SOURCES colmap_runner_test.cc
 ento3d_add_test(colmap_bridge converters SOURCES converters_test.cc
                 LIBS ento3d_colmap_bridge ZLIB::ZLIB)
 ento3d_add_test(colmap_bridge colmap_project SOURCES colmap_project_test.cc
+                LIBS ento3d_colmap_bridge)
+ento3d_add_test(colmap_bridge prior_pairs SOURCES prior_pairs_test.cc
                 LIBS ento3d_colmap_bridge)
 ento3d_add_test(colmap_bridge rig_pairs SOURCES rig_pairs_test.cc
                 LIBS ento3d_colmap_bridge)

@@ -69,6 +69,55 @@ void WriteMask(const fs::path& from, const fs::path& to) {
   WriteImage(to, ReadImage(from, ImageReadMode::kGray));
 }
 
+// An image of the project and its mask (empty without masks).
+struct ExportFiles {
+  fs::path image, mask;
+};
+
+// The project's images/, masks/, sparse/0 and database.db for a model whose
+// image names are the file names of `files` (same order).
+void WriteProject(const Reconstruction& reconstruction,
+                  const std::vector<ExportFiles>& files,
+                  const fs::path& images_dir, const fs::path& masks_dir,
+                  const fs::path& output, const ColmapExportOptions& options,
+                  ColmapExportSummary* summary) {
+  const bool has_masks = !masks_dir.empty();
+  std::error_code ec;
+  fs::create_directories(output / "images", ec);
+  CheckSeparate(output / "images", images_dir);
+  if (has_masks) {
+    fs::create_directories(output / "masks", ec);
+    CheckSeparate(output / "masks", masks_dir);
+  }
+  for (const ExportFiles& f : files) {
+    const std::string name = f.image.filename().string();
+    if (options.copy_images) {
+      CopyFileAtomically(f.image, output / "images" / name);
+    } else {
+      LinkAtomically(f.image, output / "images" / name);
+    }
+    if (has_masks) {
+      WriteMask(f.mask, output / "masks" / (name + ".png"));
+      ++summary->num_masks;
+    }
+  }
+  WriteModel(output / "sparse" / "0", reconstruction, options.model_format);
+  WriteDatabaseAtomically(output / "database.db", [&](Database& database) {
+    for (const auto& [id, camera] : reconstruction.cameras()) {
+      database.WriteCamera(camera);
+    }
+    for (const auto& [id, image] : reconstruction.images()) {
+      DatabaseImage row;
+      row.image_id = id;
+      row.name = image.name;
+      row.camera_id = image.camera_id;
+      row.prior_rotation = image.cam_from_world.rotation;
+      row.prior_position = image.ProjectionCentre();
+      database.WriteImage(row);
+    }
+  });
+}
+
 }  // namespace
 
 bool ColmapExportOptions::Check(std::string* error) const {
@@ -135,50 +184,84 @@ ColmapExportSummary ExportColmapProject(const fs::path& specimen,
 
   Reconstruction reconstruction;
   reconstruction.AddCamera(rig.MakeCamera());
-  for (const ViewFiles& files : views) {
+  std::vector<ExportFiles> files;
+  for (const ViewFiles& view : views) {
     Image image;
-    image.image_id = static_cast<image_t>(files.view->index + 1);
-    image.name = files.image.filename().string();
+    image.image_id = static_cast<image_t>(view.view->index + 1);
+    image.name = view.image.filename().string();
     CheckImageName(image.name, images_dir.string());
     image.camera_id = 1;
-    image.cam_from_world = rig.CamFromWorld(*files.view);
+    image.cam_from_world = rig.CamFromWorld(*view.view);
     reconstruction.AddImage(image);
+    files.push_back({view.image, view.mask});
   }
+  WriteProject(reconstruction, files, images_dir, has_masks ? masks_dir : "",
+               output, options, &summary);
+  summary.num_images = views.size();
+  return summary;
+}
 
-  fs::create_directories(output / "images", ec);
-  CheckSeparate(output / "images", images_dir);
-  if (has_masks) {
-    fs::create_directories(output / "masks", ec);
-    CheckSeparate(output / "masks", masks_dir);
-  }
-  for (const ViewFiles& files : views) {
-    const std::string name = files.image.filename().string();
-    if (options.copy_images) {
-      CopyFileAtomically(files.image, output / "images" / name);
-    } else {
-      LinkAtomically(files.image, output / "images" / name);
+ColmapExportSummary ExportColmapProjectFromModel(
+    const Reconstruction& priors, const fs::path& images_dir,
+    const fs::path& masks_dir, const fs::path& output,
+    const ColmapExportOptions& options) {
+  std::string error;
+  Require<OptionError>(options.Check(&error), error);
+  std::error_code ec;
+  Require<FileError>(fs::is_directory(images_dir, ec), images_dir.string(),
+                     ": no images folder beside the prior model");
+  const bool has_masks = !masks_dir.empty() && fs::is_directory(masks_dir, ec);
+  Require<FileError>(!priors.images().empty(), output.string(),
+                     ": the prior model has no image");
+  ColmapExportSummary summary;
+  summary.output = output;
+  Reconstruction model;
+  for (const auto& [id, camera] : priors.cameras()) model.AddCamera(camera);
+  std::vector<ExportFiles> files;
+  std::vector<std::string> missing_images, missing_masks;
+  for (const auto& [id, prior] : priors.images()) {
+    CheckImageName(prior.name, images_dir.string());
+    Require<FileError>(prior.name.find('/') == std::string::npos,
+                       images_dir.string(), ": image \"", prior.name,
+                       "\" of the prior model is in a subfolder; the project "
+                       "links images by file name");
+    ExportFiles f;
+    f.image = images_dir / prior.name;
+    if (!fs::is_regular_file(f.image, ec)) {
+      (options.skip_missing_images ? summary.skipped : missing_images)
+          .push_back(prior.name);
+      continue;
     }
     if (has_masks) {
-      WriteMask(files.mask, output / "masks" / (name + ".png"));
-      ++summary.num_masks;
+      f.mask = FindWithExtension(
+          masks_dir, fs::path(prior.name).stem().string(), options.extensions);
+      if (f.mask.empty()) missing_masks.push_back(prior.name);
     }
+    Image image;  // the pose only: the priors' own points are not kept
+    image.image_id = id;
+    image.name = prior.name;
+    image.camera_id = prior.camera_id;
+    image.cam_from_world = prior.cam_from_world;
+    model.AddImage(image);
+    files.push_back(f);
   }
-  WriteModel(output / "sparse" / "0", reconstruction, options.model_format);
-  WriteDatabaseAtomically(database_path, [&](Database& database) {
-    for (const auto& [id, camera] : reconstruction.cameras()) {
-      database.WriteCamera(camera);
-    }
-    for (const auto& [id, image] : reconstruction.images()) {
-      DatabaseImage row;
-      row.image_id = id;
-      row.name = image.name;
-      row.camera_id = image.camera_id;
-      row.prior_rotation = image.cam_from_world.rotation;
-      row.prior_position = image.ProjectionCentre();
-      database.WriteImage(row);
-    }
-  });
-  summary.num_images = views.size();
+  Require<FileError>(missing_images.empty(), images_dir.string(), ": ",
+                     missing_images.size(), " of ", priors.images().size(),
+                     " images of the prior model are missing (",
+                     ListNames(missing_images), ")");
+  Require<FileError>(missing_masks.empty(), masks_dir.string(), ": ",
+                     missing_masks.size(), " images have no mask (",
+                     ListNames(missing_masks),
+                     "); colmap needs a mask for every image or none");
+  Require<FileError>(!files.empty(), images_dir.string(),
+                     ": none of the prior model's images is here");
+  Require<FileError>(
+      options.overwrite || !fs::exists(output / "database.db", ec),
+      (output / "database.db").string(),
+      ": already exists; pass --overwrite to replace it");
+  WriteProject(model, files, images_dir, has_masks ? masks_dir : "", output,
+               options, &summary);
+  summary.num_images = files.size();
   return summary;
 }
 

@@ -51,6 +51,16 @@ ColmapExportSummary ExportColmapProject(const std::filesystem::path& specimen,
                                         const std::filesystem::path& output,
                                         const ColmapExportOptions& options);
 
+// The same project for a folder without a rig: the cameras and poses of
+// `priors` (e.g. `ento3d import middlebury`'s model; its points are dropped)
+// with images/ linked from `images_dir` by image name and, when `masks_dir`
+// is a folder, one mask per image ("<stem>.<ext>" there). Image and camera
+// ids are kept. Throws FileError naming missing images or masks.
+ColmapExportSummary ExportColmapProjectFromModel(
+    const Reconstruction& priors, const std::filesystem::path& images_dir,
+    const std::filesystem::path& masks_dir, const std::filesystem::path& output,
+    const ColmapExportOptions& options);
+
 // The model folder inside a project: `path` itself when it is a model,
 // else path/sparse/0, path/sparse, path/0. Throws FileError naming what was
 // tried.

@@ -10,6 +10,7 @@
 
 #include "colmap_bridge/colmap_project.h"
 #include "colmap_bridge/database.h"
+#include "colmap_bridge/prior_pairs.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -54,21 +55,77 @@ std::map<image_t, long> ViewInliers(const Database& database,
   return inliers;
 }
 
-void ExtractAndMatch(const fs::path& specimen, const Project& project,
-                     const RigModel& rig, const ColmapRunner& runner,
-                     const ColmapRefineOptions& options,
-                     ColmapRefineSummary* summary) {
+bool HasRig(const fs::path& specimen) {
+  std::error_code ec;
+  return fs::is_regular_file(specimen / "rig.yaml", ec);
+}
+
+// The prior poses of a folder without a rig: options.priors, else
+// FOLDER/sparse (`ento3d import middlebury`'s output) unless that is an
+// earlier refinement (it has refine_summary.json), whose priors the
+// project's sparse/0 still holds.
+fs::path PriorModelPath(const fs::path& specimen,
+                        const ColmapRefineOptions& options) {
+  if (!options.priors.empty()) {
+    Require<FileError>(IsModelFolder(options.priors), options.priors.string(),
+                       ": not a COLMAP model folder (cameras, images, "
+                       "points3D as .bin or .txt)");
+    return options.priors;
+  }
+  std::error_code ec;
+  const fs::path sparse = specimen / "sparse";
+  const fs::path saved = Project(specimen).root / "sparse" / "0";
+  if (IsModelFolder(sparse) &&
+      !fs::exists(sparse / "refine_summary.json", ec)) {
+    return sparse;
+  }
+  if (IsModelFolder(saved)) {
+    LogInfo("refine: ", sparse.string(), " is an earlier refinement; ",
+            "refining from the priors saved in ", saved.string());
+    return saved;
+  }
+  throw FileError(StrCat(
+      specimen.string(), ": no rig.yaml and no prior poses in ",
+      sparse.string(), "; write them with `ento3d import middlebury PAR --out ",
+      sparse.string(), "` (or any COLMAP model there), or pass --priors"));
+}
+
+RigUncertainty UncertaintyOf(const fs::path& specimen,
+                             const ColmapRefineOptions& options) {
+  return HasRig(specimen) ? LoadRigConfig(specimen / "rig.yaml").uncertainty
+                          : options.uncertainty;
+}
+
+// FOLDER/colmap/ from rig.yaml's analytic poses, or from the prior model
+// without a rig; returns the export summary.
+ColmapExportSummary ExportPriors(const fs::path& specimen,
+                                 const Project& project,
+                                 const ColmapRefineOptions& options) {
   ColmapExportOptions export_options;
   export_options.overwrite = true;
-  const ColmapExportSummary exported =
-      ExportColmapProject(specimen, project.root, export_options);
+  if (HasRig(specimen))
+    return ExportColmapProject(specimen, project.root, export_options);
+  const fs::path source = PriorModelPath(specimen, options);
+  LogInfo("refine: no rig.yaml; the priors are the model in ", source.string());
+  const Reconstruction priors = ReadModel(source);
+  return ExportColmapProjectFromModel(priors, specimen / "images",
+                                      specimen / "masks", project.root,
+                                      export_options);
+}
+
+void ExtractAndMatch(const fs::path& specimen, const Project& project,
+                     const ColmapRunner& runner,
+                     const ColmapRefineOptions& options,
+                     ColmapRefineSummary* summary) {
+  const bool has_rig = HasRig(specimen);
+  const ColmapExportSummary exported = ExportPriors(specimen, project, options);
   const ColmapFeatureOptions& f = options.features;
   std::vector<std::string> extract = {"--database_path",
                                       project.database.string(),
                                       "--image_path",
                                       project.images.string(),
                                       "--ImageReader.single_camera",
-                                      "1",
+                                      Flag(has_rig),
                                       "--SiftExtraction.use_gpu",
                                       "0",
                                       "--SiftExtraction.num_threads",
@@ -92,28 +149,48 @@ void ExtractAndMatch(const fs::path& specimen, const Project& project,
   summary->steps.push_back(runner.RunOrThrow(
       "feature_extractor", extract, project.logs / "feature_extractor.log"));
 
-  // The pair list, from the database's names mapped onto the rig's views.
+  // The pair list: rig neighbours, or nearest prior viewing directions.
   const Database database = Database::Open(project.database, true);
-  std::map<std::string, const RigView*> view_by_stem;
-  for (const RigView& v : rig.views()) view_by_stem[v.name] = &v;
-  std::vector<RigView> views;
-  std::vector<std::string> names;
-  for (const DatabaseImage& image : database.ReadAllImages()) {
-    auto it = view_by_stem.find(Stem(image.name));
-    if (it == view_by_stem.end()) continue;
-    views.push_back(*it->second);
-    names.push_back(image.name);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  if (has_rig) {
+    const RigModel rig(LoadRigConfig(specimen / "rig.yaml"));
+    std::map<std::string, const RigView*> view_by_stem;
+    for (const RigView& v : rig.views()) view_by_stem[v.name] = &v;
+    std::vector<RigView> views;
+    std::vector<std::string> names;
+    for (const DatabaseImage& image : database.ReadAllImages()) {
+      auto it = view_by_stem.find(Stem(image.name));
+      if (it == view_by_stem.end()) continue;
+      views.push_back(*it->second);
+      names.push_back(image.name);
+    }
+    pairs = RigNeighbourPairs(rig.config().acquisition, views, names,
+                              options.pairs);
+    Require(!pairs.empty(), project.database.string(),
+            ": the rig's views give no pair to match (", views.size(),
+            " views); pass --exhaustive");
+  } else {
+    const Reconstruction priors = ReadModel(project.root / "sparse" / "0");
+    std::vector<std::string> names;
+    for (const DatabaseImage& image : database.ReadAllImages())
+      names.push_back(image.name);
+    if (options.pairs.exhaustive) {
+      for (size_t i = 0; i < names.size(); ++i)
+        for (size_t j = i + 1; j < names.size(); ++j)
+          pairs.emplace_back(names[i], names[j]);
+    } else {
+      pairs = NearestViewPairs(priors, names, options.prior_pairs);
+    }
+    Require(!pairs.empty(), project.database.string(),
+            ": the prior poses give no pair to match (", names.size(),
+            " images); raise --nearest-views or pass --exhaustive");
   }
-  const auto pairs =
-      RigNeighbourPairs(rig.config().acquisition, views, names, options.pairs);
-  Require(!pairs.empty(), project.database.string(),
-          ": the rig's views give no pair to match (", views.size(),
-          " views); pass --exhaustive");
   summary->listed_pairs = pairs.size();
   const fs::path pair_list = project.root / "pairs.txt";
   WritePairList(pair_list, pairs);
   LogInfo("refine: matching ", pairs.size(),
-          " rig-neighbour pairs (colmap matches_importer)");
+          has_rig ? " rig-neighbour" : " nearest-view",
+          " pairs (colmap matches_importer)");
   summary->steps.push_back(runner.RunOrThrow(
       "matches_importer",
       {"--database_path", project.database.string(), "--match_list_path",
@@ -182,7 +259,8 @@ void BundleAdjust(const ColmapRunner& runner, const Project& project,
 }
 
 // Fills the alignment, pose changes and observation counts of the summary.
-void FinishSummary(const RigConfig& rig, const Reconstruction& priors,
+void FinishSummary(const RigUncertainty& uncertainty,
+                   const Reconstruction& priors,
                    const ColmapRefineOptions& options, Reconstruction* model,
                    ColmapRefineSummary* summary) {
   if (options.align_to_priors) {
@@ -193,8 +271,8 @@ void FinishSummary(const RigConfig& rig, const Reconstruction& priors,
   summary->reprojection_after_px = model->UpdateReprojectionErrors();
   summary->final_points = model->points3D().size();
   summary->final_observations = static_cast<long>(model->NumObservations());
-  summary->changes = ComparePosesWithPriors(*model, priors, rig.uncertainty,
-                                            options.flag_sigmas);
+  summary->changes =
+      ComparePosesWithPriors(*model, priors, uncertainty, options.flag_sigmas);
   summary->suspicious_views.clear();
   summary->unobserved_views.clear();
   for (const ViewPoseChange& c : summary->changes) {
@@ -228,6 +306,13 @@ bool ColmapRefineOptions::Check(std::string* error) const {
                     "; use 1 (colmap run naively) to 10");
     return false;
   }
+  if (!prior_pairs.Check(error)) return false;
+  if (!(uncertainty.rotation_deg > 0) || !(uncertainty.position_mm > 0)) {
+    *error = StrCat("ColmapRefineOptions::uncertainty: rotation_deg (",
+                    uncertainty.rotation_deg, ") and position_mm (",
+                    uncertainty.position_mm, ") must be positive");
+    return false;
+  }
   if (first_round_max_error_px < 0 || min_view_inliers < 0 ||
       !(flag_sigmas > 0)) {
     *error = StrCat("ColmapRefineOptions: first_round_max_error_px (",
@@ -249,7 +334,8 @@ void PrepareColmapMatches(const fs::path& specimen,
   std::string error;
   Require<OptionError>(options.Check(&error), error);
   const Project project(specimen);
-  const RigModel rig(LoadRigConfig(specimen / "rig.yaml"));
+  const bool has_rig = HasRig(specimen);
+  if (has_rig) LoadRigConfig(specimen / "rig.yaml");  // a bad one fails first
   const ColmapRunner runner(options.runner);
   summary->project = project.root;
   std::error_code ec;
@@ -264,13 +350,17 @@ void PrepareColmapMatches(const fs::path& specimen,
     LogInfo("refine: reusing the features and matches in ",
             project.database.string());
   } else {
-    ExtractAndMatch(specimen, project, rig, runner, options, summary);
+    ExtractAndMatch(specimen, project, runner, options, summary);
   }
 
   const Database database = Database::Open(project.database, true);
-  Require(database.NumCameras() == 1, project.database.string(), ": ",
-          database.NumCameras(),
-          " cameras after feature extraction; the rig has one shared camera");
+  const size_t expected_cameras =
+      has_rig ? 1 : ReadModel(project.root / "sparse" / "0").cameras().size();
+  Require(database.NumCameras() == expected_cameras, project.database.string(),
+          ": ", database.NumCameras(),
+          " cameras after feature extraction; the ",
+          has_rig ? "rig has one shared camera" : "prior model has ",
+          has_rig ? std::string() : StrCat(expected_cameras));
   const std::map<image_t, long> inliers =
       ViewInliers(database, &summary->verified_pairs);
   const std::vector<DatabaseImage> images = database.ReadAllImages();
@@ -320,7 +410,7 @@ ColmapRefineSummary RefineWithColmap(const fs::path& specimen,
   summary.refiner = options.refiner_name;
   PrepareColmapMatches(specimen, options, &summary);
   const Project project(specimen);
-  const RigConfig rig = LoadRigConfig(specimen / "rig.yaml");
+  const RigUncertainty uncertainty = UncertaintyOf(specimen, options);
   const ColmapRunner runner(options.runner);
   const fs::path prior_model = project.root / "sparse" / "0";
   const Reconstruction priors = ReadModel(prior_model);
@@ -360,7 +450,7 @@ ColmapRefineSummary RefineWithColmap(const fs::path& specimen,
     }
     current = adjusted;
   }
-  FinishSummary(rig, priors, options, &model, &summary);
+  FinishSummary(uncertainty, priors, options, &model, &summary);
   summary.output = specimen / "sparse";
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -374,7 +464,7 @@ Reconstruction MapWithoutPriors(const fs::path& specimen,
                                 const ColmapRefineOptions& options,
                                 ColmapRefineSummary* summary) {
   const Project project(specimen);
-  const RigConfig rig = LoadRigConfig(specimen / "rig.yaml");
+  const RigUncertainty uncertainty = UncertaintyOf(specimen, options);
   const ColmapRunner runner(options.runner);
   const Reconstruction priors = ReadModel(project.root / "sparse" / "0");
   const fs::path out = project.root / "mapper";
@@ -399,7 +489,7 @@ Reconstruction MapWithoutPriors(const fs::path& specimen,
   Require(best.images().size() >= 3, "colmap mapper registered fewer than 3 ",
           "views (", best.images().size(), "); see ",
           (project.logs / "mapper.log").string());
-  FinishSummary(rig, priors, options, &best, summary);
+  FinishSummary(uncertainty, priors, options, &best, summary);
   return best;
 }
 

@@ -10,6 +10,11 @@
 // view near its prior; a first, loose triangulation (about 40 px) gives
 // the adjustment enough tracks to pull the poses in, after which the
 // default thresholds re-triangulate cleanly (--clear_points 1).
+//
+// A folder without rig.yaml refines given poses instead (e.g. Middlebury's
+// calibration imported into FOLDER/sparse): the project is exported from
+// that model, and each image is matched with the images whose prior viewing
+// directions are nearest (prior_pairs.h).
 #pragma once
 
 #include <filesystem>
@@ -19,6 +24,7 @@
 
 #include "colmap_bridge/colmap_runner.h"
 #include "colmap_bridge/model_io.h"
+#include "colmap_bridge/prior_pairs.h"
 #include "colmap_bridge/rig_pairs.h"
 #include "core/reconstruction.h"
 #include "core/rig_model.h"
@@ -52,6 +58,15 @@ struct ColmapRefineOptions {
   ColmapRunnerOptions runner;
   ColmapFeatureOptions features;
   RigPairOptions pairs;
+  // Without a rig: which images are matched (pairs.exhaustive still
+  // matches all).
+  PriorPairOptions prior_pairs;
+  // Without a rig: the model of prior poses; empty takes FOLDER/sparse, or
+  // FOLDER/colmap/sparse/0 when FOLDER/sparse is an earlier refinement.
+  std::filesystem::path priors;
+  // Without a rig: the priors' standard deviations (rig.yaml's otherwise),
+  // for flagging views that moved far; in the priors' units.
+  RigUncertainty uncertainty;
   // Keep the features and matches of an earlier run when FOLDER/colmap's
   // database already has them (only the triangulation and adjustment run).
   bool reuse_matches = false;
@@ -128,7 +143,8 @@ struct ColmapRefineSummary {
   std::string ToJson() const;
 };
 
-// Writes FOLDER/colmap/ (export with the rig priors), extracts features with
+// Writes FOLDER/colmap/ (export with the rig priors, or the prior model
+// without rig.yaml), extracts features with
 // the masks and a single fixed camera, and matches the rig's neighbour
 // pairs, unless options.reuse_matches and the database has them. Logs go to
 // FOLDER/colmap/logs/. Fills the matching fields of `summary`. Throws
@@ -146,7 +162,7 @@ ColmapRefineSummary RefineWithColmap(
     const ReconstructionAdjuster& adjuster = {});
 
 // `colmap mapper` from the matches alone, ignoring the priors (intrinsics
-// held at rig.yaml's), the largest model aligned onto the prior centres.
+// held at the priors'), the largest model aligned onto the prior centres.
 // For comparison: a refinement from the priors must beat it. Writes under
 // FOLDER/colmap/mapper/, not FOLDER/sparse/. Needs PrepareColmapMatches
 // first.

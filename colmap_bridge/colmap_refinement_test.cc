@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "colmap_bridge/middlebury.h"
 #include "colmap_bridge/test_support.h"
 #include "core/error.h"
 #include "core/rig_config_io.h"
@@ -149,6 +150,112 @@ TEST(ColmapRefinement, BadOptionsAndMissingColmapAreClearErrors) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "sparse"));
+}
+
+TEST(ColmapRefinement, FolderWithoutRigNeedsPriorPoses) {
+  ENTO3D_SKIP_WITHOUT_COLMAP();
+  const fs::path dir = testing::FreshTempDir("refine_no_rig_no_priors");
+  fs::create_directories(dir / "images");
+  try {
+    RefineWithColmap(dir, ColmapRefineOptions{});
+    FAIL() << "refined without a rig or priors";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("import middlebury"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "sparse"));
+}
+
+// A folder without a rig: Middlebury templeSparseRing's calibration, each
+// pose turned by 1 degree and moved by 5 mm (about 1 % of the camera
+// distance), as the priors in sparse/. The adjuster stands in for a perfect
+// one (it puts back the given poses), so the test checks the plumbing:
+// export from the prior model, nearest-view matching, triangulation from
+// the priors, the adjusted poses reaching sparse/ under the right names,
+// and a second refinement starting from the saved priors rather than from
+// the first one's output. (colmap's own bundle_adjuster drifts on this
+// ring; refine_temple_bench measures the adjusters.)
+TEST(ColmapRefinement, GivenPosesWithoutARigAreRefined) {
+  ENTO3D_SKIP_WITHOUT_COLMAP();
+  const fs::path dataset =
+      testing::DatasetsDir() / "middlebury" / "templeSparseRing";
+  std::error_code ec;
+  if (testing::DatasetsDir().empty() ||
+      !fs::is_regular_file(dataset / "templeSR_par.txt", ec)) {
+    GTEST_SKIP() << "the shared Middlebury templeSparseRing dataset is absent ("
+                 << dataset.string() << "); skipping";
+  }
+  MiddleburyOptions reader;
+  reader.scale = 1000.0;
+  const Reconstruction given =
+      ReadMiddleburyPar(dataset / "templeSR_par.txt", reader);
+  Reconstruction priors = given;
+  int i = 0;
+  for (const auto& [id, image] : given.images()) {
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(std::cos(i), std::sin(i), 0.5).normalized();
+    const Eigen::Vector3d shift =
+        5.0 *
+        Eigen::Vector3d(std::sin(2 * i), 0.3, std::cos(2 * i)).normalized();
+    const Eigen::Quaterniond rotation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 180.0, axis)) *
+        image.cam_from_world.rotation;
+    const Eigen::Vector3d centre = image.ProjectionCentre() + shift;
+    priors.image(id).cam_from_world = Rigid3(rotation, -(rotation * centre));
+    ++i;
+  }
+  const fs::path dir = testing::FreshTempDir("refine_no_rig");
+  fs::create_directories(dir / "images");
+  for (const auto& [id, image] : given.images())
+    fs::create_symlink(fs::absolute(dataset / image.name),
+                       dir / "images" / image.name);
+  WriteModel(dir / "sparse", priors, ModelFormat::kBinary);
+
+  auto mean_rotation_error = [&](Reconstruction model) {
+    AlignOntoPriorCentres(given, &model);
+    double sum = 0;
+    for (const auto& [id, image] : model.images()) {
+      sum += RotationDistanceDeg(image.cam_from_world.rotation,
+                                 given.image(given.FindImageByName(image.name))
+                                     .cam_from_world.rotation);
+    }
+    return sum / model.images().size();
+  };
+  const double before = mean_rotation_error(priors);
+  ASSERT_GT(before, 0.8);
+
+  size_t adjusted_points = 0;
+  const ReconstructionAdjuster put_back_given = [&](int, Reconstruction* r) {
+    adjusted_points = r->points3D().size();
+    for (auto& [id, image] : r->images()) {
+      EXPECT_EQ(image.name, given.image(id).name);  // ids kept from the priors
+      image.cam_from_world = given.image(id).cam_from_world;
+    }
+    return std::string("given poses");
+  };
+  ColmapRefineOptions options;
+  options.features.num_threads = 2;
+  options.rounds = 1;
+  const ColmapRefineSummary summary =
+      RefineWithColmap(dir, options, put_back_given);
+  EXPECT_EQ(summary.num_images, given.images().size());
+  EXPECT_GT(summary.verified_pairs, given.images().size());
+  EXPECT_GT(adjusted_points, 200u);
+  EXPECT_GT(summary.reprojection_before_px, 5.0);  // the perturbation shows
+  const Reconstruction refined = ReadModel(dir / "sparse");
+  EXPECT_EQ(refined.images().size(), given.images().size());
+  EXPECT_TRUE(fs::is_regular_file(dir / "sparse" / "refine_summary.json"));
+  EXPECT_LT(mean_rotation_error(refined), 0.01);
+
+  // Again from scratch: sparse/ is now a refinement, so the priors must be
+  // the saved perturbed poses (changes of about a degree), not `refined`.
+  const ColmapRefineSummary again =
+      RefineWithColmap(dir, options, put_back_given);
+  double mean_change = 0;
+  for (const ViewPoseChange& c : again.changes) mean_change += c.rotation_deg;
+  mean_change /= std::max<size_t>(1, again.changes.size());
+  EXPECT_GT(mean_change, 0.5);
 }
 
 }  // namespace

@@ -1,0 +1,300 @@
+// Refinement of given poses without a rig, on Middlebury templeRing: the
+// calibration (templeR_par.txt, read in millimetres) is perturbed by a
+// fixed rotation and a centre shift of a fixed fraction of the camera
+// distance, in random directions with a fixed seed, and written as the
+// priors of a rig-less folder; then, from the same features and matches:
+//   priors      the perturbed poses
+//   colmap-1    colmap run naively: one point_triangulator + bundle_adjuster
+//   colmap-3    three rounds (40 px first triangulation) + bundle_adjuster
+//   colmap-3 fixed focal   the same, the focal length held at the given
+//   prior       three rounds with sfm's pose-prior adjustment (RigConfig{}'s
+//               1 degree / 1 mm sigmas; then with the centre sigma at the
+//               shift's size)
+//   mapper      colmap mapper from scratch, aligned onto the prior centres
+// Errors are against the GIVEN poses after a Sim3 alignment (the
+// refinement's gauge), rotation in degrees, centres in mm and as % of the
+// mean camera distance. Prints the median time of each variant over the
+// runs, the peak memory (with colmap's processes) and the core count.
+//   refine_temple_bench [--dataset DIR] [--work DIR] [--runs R]
+//       [--rotation-deg D] [--shift-percent P] [--seed S] [--skip-mapper]
+//       [--reuse-matches]
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "colmap_bridge/colmap_refinement.h"
+#include "colmap_bridge/middlebury.h"
+#include "core/error.h"
+#include "sfm/prior_bundle_adjustment.h"
+#include "synth/pose_metrics.h"
+
+using ento3d::bench::Clock;
+using ento3d::bench::CpuSeconds;
+using ento3d::bench::Median;
+using ento3d::bench::PeakRssMiB;
+using ento3d::bench::SecondsSince;
+
+namespace fs = std::filesystem;
+using namespace ento3d;
+
+namespace {
+
+struct Row {
+  std::string name;
+  double rotation_mean = 0, rotation_max = 0, centre_mean = 0, centre_max = 0;
+  double reprojection_px = 0;
+  size_t points = 0, registered = 0;
+  std::vector<double> seconds;
+  std::string note;
+};
+
+void Score(const Reconstruction& estimate, const Reconstruction& given,
+           Row* row) {
+  PoseMetricsOptions options;
+  options.align = true;
+  const PoseMetrics m = EvaluatePoses(estimate, given, {}, options);
+  row->rotation_mean = m.rotation_deg.mean;
+  row->rotation_max = m.rotation_deg.max;
+  row->centre_mean = m.centre_mm.mean;
+  row->centre_max = m.centre_mm.max;
+  row->registered = m.images.size();
+}
+
+// The point nearest to all optical axes (the object the ring looks at).
+Eigen::Vector3d AxesFocus(const Reconstruction& model) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const auto& [id, image] : model.images()) {
+    const Eigen::Vector3d d = image.ViewingDirection().normalized();
+    const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - d * d.transpose();
+    a += p;
+    b += p * image.ProjectionCentre();
+  }
+  return a.ldlt().solve(b);
+}
+
+Eigen::Vector3d RandomUnit(std::mt19937* random) {
+  std::normal_distribution<double> normal;
+  Eigen::Vector3d v;
+  do v = Eigen::Vector3d(normal(*random), normal(*random), normal(*random));
+  while (v.norm() < 1e-6);
+  return v.normalized();
+}
+
+// Each pose turned by `rotation_deg` about a random axis (of the camera
+// frame) and its centre moved by `shift_fraction` of its distance to
+// `focus` in a random direction.
+Reconstruction Perturb(const Reconstruction& given, double rotation_deg,
+                       double shift_fraction, const Eigen::Vector3d& focus,
+                       unsigned seed) {
+  std::mt19937 random(seed);
+  Reconstruction perturbed;
+  for (const auto& [id, camera] : given.cameras()) perturbed.AddCamera(camera);
+  for (const auto& [id, image] : given.images()) {
+    Image moved = image;
+    const Eigen::Quaterniond turn(
+        Eigen::AngleAxisd(rotation_deg * M_PI / 180.0, RandomUnit(&random)));
+    const Eigen::Vector3d centre = image.ProjectionCentre();
+    const Eigen::Vector3d shifted =
+        centre + shift_fraction * (centre - focus).norm() * RandomUnit(&random);
+    const Eigen::Quaterniond rotation = turn * image.cam_from_world.rotation;
+    moved.cam_from_world = Rigid3(rotation, -(rotation * shifted));
+    perturbed.AddImage(moved);
+  }
+  return perturbed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path dataset =
+      fs::path(ENTO3D_DATASETS_DIR) / "middlebury" / "templeRing";
+  fs::path work = fs::temp_directory_path() / "refine_temple_bench";
+  int runs = 1;
+  double rotation_deg = 1.0, shift_percent = 1.0;
+  unsigned seed = 7;
+  bool skip_mapper = false, reuse_matches = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "refine_temple_bench: %s needs a value\n",
+                     a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--dataset")
+      dataset = next();
+    else if (a == "--work")
+      work = next();
+    else if (a == "--runs")
+      runs = std::max(1, std::stoi(next()));
+    else if (a == "--rotation-deg")
+      rotation_deg = std::stod(next());
+    else if (a == "--shift-percent")
+      shift_percent = std::stod(next());
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--skip-mapper")
+      skip_mapper = true;
+    else if (a == "--reuse-matches")
+      reuse_matches = true;
+    else {
+      std::fprintf(stderr,
+                   "usage: refine_temple_bench [--dataset DIR] [--work DIR] "
+                   "[--runs R] [--rotation-deg D] [--shift-percent P] "
+                   "[--seed S] [--skip-mapper] [--reuse-matches]\n");
+      return 2;
+    }
+  }
+  const fs::path par = dataset / "templeR_par.txt";
+  std::error_code ec;
+  if (!fs::is_regular_file(par, ec)) {
+    std::printf(
+        "refine_temple_bench: skipped: %s is absent (the shared "
+        "Middlebury templeRing dataset, ../shared/datasets)\n",
+        par.string().c_str());
+    return 0;
+  }
+  try {
+    MiddleburyOptions reader;
+    reader.scale = 1000.0;  // millimetres, ento3d's unit
+    const Reconstruction given = ReadMiddleburyPar(par, reader);
+    const Eigen::Vector3d focus = AxesFocus(given);
+    double distance = 0;
+    for (const auto& [id, image] : given.images())
+      distance += (image.ProjectionCentre() - focus).norm();
+    distance /= given.images().size();
+    const Reconstruction priors =
+        Perturb(given, rotation_deg, shift_percent / 100.0, focus, seed);
+
+    // A rig-less folder: images/ linked, the perturbed priors in sparse/.
+    fs::create_directories(work / "images");
+    for (const auto& [id, image] : given.images()) {
+      const fs::path link = work / "images" / image.name;
+      if (!fs::exists(fs::symlink_status(link)))
+        fs::create_symlink(fs::absolute(dataset / image.name), link);
+    }
+    fs::remove_all(work / "sparse");
+    WriteModel(work / "sparse", priors, ModelFormat::kBinary);
+
+    ColmapRefineOptions base;
+    base.reuse_matches = reuse_matches;
+    ColmapRefineSummary matching;
+    const double cpu0 = CpuSeconds(RUSAGE_CHILDREN);
+    auto start = Clock::now();
+    PrepareColmapMatches(work, base, &matching);
+    const double matching_seconds = SecondsSince(start);
+    const double matching_cpu = CpuSeconds(RUSAGE_CHILDREN) - cpu0;
+    base.reuse_matches = true;
+
+    std::vector<Row> rows;
+    Row prior_row;
+    prior_row.name = "priors";
+    Score(priors, given, &prior_row);
+    rows.push_back(prior_row);
+
+    auto variant = [&](const std::string& name, ColmapRefineOptions options,
+                       bool pose_prior) {
+      Row row;
+      row.name = name;
+      try {
+        for (int run = 0; run < runs; ++run) {
+          ReconstructionAdjuster adjuster;
+          if (pose_prior) {
+            adjuster = [&](int, Reconstruction* r) {
+              std::map<image_t, Rigid3> map;
+              for (const auto& [id, image] : priors.images())
+                map[id] = image.cam_from_world;
+              PriorBundleAdjustmentOptions o;  // RigConfig{}'s uncertainty
+              o.rotation_sigma_deg = options.uncertainty.rotation_deg;
+              o.position_sigma_mm = options.uncertainty.position_mm;
+              return PriorBundleAdjust(map, o, r).FullReport();
+            };
+          }
+          options.refiner_name = name;
+          const auto t0 = Clock::now();
+          const ColmapRefineSummary s =
+              RefineWithColmap(work, options, adjuster);
+          row.seconds.push_back(SecondsSince(t0));
+          row.reprojection_px = s.reprojection_after_px;
+          row.points = s.final_points;
+          row.note = s.stopped_early;
+        }
+        Score(ReadModel(work / "sparse"), given, &row);
+      } catch (const Error& e) {
+        row.note = e.what();
+      }
+      rows.push_back(row);
+    };
+    ColmapRefineOptions naive = base;
+    naive.rounds = 1;
+    naive.first_round_max_error_px = 0;
+    variant("colmap-1", naive, false);
+    variant("colmap-3", base, false);
+    ColmapRefineOptions fixed_focal = base;
+    fixed_focal.refine_focal_length = false;
+    variant("colmap-3 fixed focal", fixed_focal, false);
+    variant("prior", base, true);
+    ColmapRefineOptions loose = base;  // sigma of the perturbation's size
+    loose.uncertainty.position_mm = shift_percent / 100.0 * distance;
+    variant("prior, centre sigma = shift", loose, true);
+    if (!skip_mapper) {
+      Row row;
+      row.name = "mapper";
+      try {
+        for (int run = 0; run < runs; ++run) {
+          ColmapRefineSummary s;
+          const auto t0 = Clock::now();
+          const Reconstruction mapped = MapWithoutPriors(work, base, &s);
+          row.seconds.push_back(SecondsSince(t0));
+          row.reprojection_px = s.reprojection_after_px;
+          row.points = s.final_points;
+          Score(mapped, given, &row);
+        }
+      } catch (const Error& e) {
+        row.note = e.what();
+      }
+      rows.push_back(row);
+    }
+
+    std::printf(
+        "refine_temple_bench: %s, %zu views, priors perturbed by %.2f deg "
+        "and %.2f %% of the camera distance (%.1f mm mean), seed %u; %u "
+        "cores; features + matching %.1f s wall, %.1f s CPU (%zu of %zu "
+        "pairs verified, median %ld inliers per view)\n",
+        dataset.string().c_str(), given.images().size(), rotation_deg,
+        shift_percent, distance, seed, std::thread::hardware_concurrency(),
+        matching_seconds, matching_cpu, matching.verified_pairs,
+        matching.listed_pairs, matching.median_view_inliers);
+    std::printf(
+        "| variant | views | rot mean (deg) | rot max | centre mean (mm) | "
+        "centre max (mm) | centre mean (%% dist) | centre max (%% dist) | "
+        "reproj (px) | points | time (s, median of %d) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n",
+        runs);
+    for (const Row& r : rows) {
+      std::printf(
+          "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu "
+          "| %.1f |%s%s\n",
+          r.name.c_str(), r.registered, r.rotation_mean, r.rotation_max,
+          r.centre_mean, r.centre_max, 100 * r.centre_mean / distance,
+          100 * r.centre_max / distance, r.reprojection_px, r.points,
+          Median(r.seconds), r.note.empty() ? "" : " note: ", r.note.c_str());
+    }
+    std::printf(
+        "peak memory %.0f MiB (largest of this process and colmap's); "
+        "colmap CPU %.1f s in all\n",
+        PeakRssMiB(true), CpuSeconds(RUSAGE_CHILDREN));
+  } catch (const Error& e) {
+    std::fprintf(stderr, "refine_temple_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
