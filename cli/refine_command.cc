@@ -25,10 +25,11 @@ namespace ento3d::cli {
 namespace {
 
 struct RefineCommandOptions {
-  std::string folder;              // the specimen folder
-  std::string refiner = "colmap";  // colmap | rig | prior
-  bool text = false;               // FOLDER/sparse as a text model
-  bool fix_focal = false;          // hold the focal length
+  std::string folder;  // the specimen folder
+  // rig | prior | colmap; "auto": rig with a rig.yaml, prior without.
+  std::string refiner = "auto";
+  bool text = false;       // FOLDER/sparse as a text model
+  bool fix_focal = false;  // hold the focal length
   ColmapRefineOptions colmap;
   RigBundleAdjustmentOptions rig;
   PriorBundleAdjustmentOptions prior;
@@ -70,6 +71,7 @@ void RunRefine(RefineCommandOptions options) {
   const fs::path folder(options.folder);
   std::error_code ec;
   const bool has_rig = fs::is_regular_file(folder / "rig.yaml", ec);
+  if (options.refiner == "auto") options.refiner = has_rig ? "rig" : "prior";
   Require<OptionError>(has_rig || options.refiner != "rig", folder.string(),
                        ": --refiner rig needs rig.yaml (it estimates the "
                        "rig's parameters); without a rig use --refiner "
@@ -127,9 +129,11 @@ void AddRefineCommand(CLI::App& app) {
                   "without a rig, images/ and the prior poses in sparse/")
       ->required();
   cmd->add_option("--refiner", options->refiner,
-                  "colmap: colmap's bundle_adjuster; rig: estimate the rig's "
-                  "parameters; prior: free poses held near the rig poses")
-      ->check(CLI::IsMember({"colmap", "rig", "prior"}))
+                  "rig: estimate the rig's parameters; prior: free poses "
+                  "held near their priors; colmap: colmap's bundle_adjuster "
+                  "(nothing holds the views near the priors); auto: rig "
+                  "with a rig.yaml, prior without")
+      ->check(CLI::IsMember({"auto", "colmap", "rig", "prior"}))
       ->capture_default_str();
   cmd->add_option("--rounds", c.rounds,
                   "Rounds of triangulation + adjustment (1: colmap naively)")

@@ -314,11 +314,13 @@ bool ColmapRefineOptions::Check(std::string* error) const {
     return false;
   }
   if (first_round_max_error_px < 0 || min_view_inliers < 0 ||
-      !(flag_sigmas > 0)) {
+      !(flag_sigmas > 0) || !(max_suspicious_fraction >= 0) ||
+      max_suspicious_fraction > 1) {
     *error = StrCat("ColmapRefineOptions: first_round_max_error_px (",
                     first_round_max_error_px, ") and min_view_inliers (",
                     min_view_inliers, ") must be >= 0, flag_sigmas (",
-                    flag_sigmas, ") positive");
+                    flag_sigmas, ") positive, max_suspicious_fraction (",
+                    max_suspicious_fraction, ") in [0, 1]");
     return false;
   }
   if (refiner_name.empty()) {
@@ -451,6 +453,15 @@ ColmapRefineSummary RefineWithColmap(const fs::path& specimen,
     current = adjusted;
   }
   FinishSummary(uncertainty, priors, options, &model, &summary);
+  Require(summary.suspicious_views.size() <=
+              options.max_suspicious_fraction * model.images().size(),
+          "refine (", summary.refiner, "): ", summary.suspicious_views.size(),
+          " of ", model.images().size(), " views moved more than ",
+          options.flag_sigmas, " prior standard deviations (e.g. ",
+          ListNames(summary.suspicious_views),
+          "); the result is not trusted and sparse/ is left as it was. Try "
+          "--refiner rig or prior, which hold the views near the rig; logs: ",
+          project.logs.string());
   summary.output = specimen / "sparse";
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

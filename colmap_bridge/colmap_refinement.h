@@ -85,6 +85,11 @@ struct ColmapRefineOptions {
   // Views that moved more than this many prior standard deviations
   // (rig.yaml "uncertainty") are flagged as suspicious.
   double flag_sigmas = 3.0;
+  // When more than this fraction of the views is suspicious, the result is
+  // refused (an Error, sparse/ left as it was) rather than handed to
+  // densify: colmap's adjuster, which nothing holds near the priors, can
+  // drift by tens of degrees on weak tracks. 1 disables the check.
+  double max_suspicious_fraction = 0.5;
   // Similarity-align the result onto the prior camera centres (keeps the
   // world in the rig's millimetres).
   bool align_to_priors = true;

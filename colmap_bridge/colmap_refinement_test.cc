@@ -237,6 +237,9 @@ TEST(ColmapRefinement, GivenPosesWithoutARigAreRefined) {
   ColmapRefineOptions options;
   options.features.num_threads = 2;
   options.rounds = 1;
+  // The given poses are 1 degree and ~5 mm from the perturbed priors, far
+  // beyond the default sigmas: this checks the plumbing, not the trust.
+  options.max_suspicious_fraction = 1.0;
   const ColmapRefineSummary summary =
       RefineWithColmap(dir, options, put_back_given);
   EXPECT_EQ(summary.num_images, given.images().size());

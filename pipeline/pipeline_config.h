@@ -43,7 +43,7 @@ struct PipelineConfig {
   bool acquire_simulate = true;
   // refine's optimiser: colmap, rig, prior, or none (skip refine; densify
   // then uses the rig poses).
-  std::string refiner = "colmap";
+  std::string refiner = "rig";
   // Per section: the options passed to the subcommand.
   std::map<std::string, SectionValues> sections;
   // Where the configuration was read from ("" when built-in defaults only).

@@ -21,7 +21,7 @@ std::vector<CommandSchema> Schemas() {
 TEST(PipelineConfig, DefaultsWithoutAPipelineSection) {
   const PipelineConfig config =
       ParsePipelineConfig("camera: {width: 640}\n", "rig.yaml", Schemas());
-  EXPECT_EQ(config.refiner, "colmap");
+  EXPECT_EQ(config.refiner, "rig");
   EXPECT_FALSE(config.IsEnabled("acquire"));
   EXPECT_TRUE(config.IsEnabled("mesh"));
   EXPECT_TRUE(config.sections.empty());

@@ -37,7 +37,7 @@ TEST(StepPlan, ARigFolderWithSlicesGetsTheRigSteps) {
   EXPECT_EQ(Get(plan, "pose").commands[0][0], "export");
   EXPECT_EQ(Get(plan, "refine").commands[0],
             (std::vector<std::string>{"refine", kFolderPlaceholder, "--refiner",
-                                      "colmap"}));
+                                      "rig"}));
   EXPECT_EQ(Get(plan, "eval").commands.size(), 2u);
   EXPECT_TRUE(Get(plan, "densify").reads_rig);
 }

@@ -110,24 +110,27 @@ TEST_F(RefineEndToEnd, RigAndColmapRefinersBeatThePriors) {
   EXPECT_LT(by_prior.reprojection_px.mean, 0.75 * priors.reprojection_px.mean)
       << scores << Describe("prior", by_prior) << prior.out;
 
-  // colmap's own adjustment from the same matches. On so few tracks it can
-  // drift far from the priors (nothing holds a view near its prior); then
-  // the summary must flag the views that moved, never pass them silently.
+  // colmap's own adjustment from the same matches. On so few tracks it
+  // drifts far from the priors (nothing holds a view near its prior;
+  // measured 9 to 38 degrees): when most views moved far, the run must be
+  // refused and sparse/ left as the last refinement wrote it.
+  const std::string before = ReadFileToString(folder / "sparse" / "images.bin");
   const testing::CliResult colmap = RunEnto3d(
       {"refine", folder.string(), "--refiner", "colmap", "--reuse-matches"});
-  ASSERT_EQ(colmap.exit_code, 0) << colmap.err;
-  const PoseMetrics by_colmap = Score(ReadModel(folder / "sparse"), folder);
-  if (by_colmap.rotation_deg.mean >= priors.rotation_deg.mean) {
-    EXPECT_NE(colmap.out.find("suspicious views"), std::string::npos)
-        << colmap.out;
+  std::string colmap_score = "colmap: refused\n";
+  if (colmap.exit_code != 0) {
+    EXPECT_NE(colmap.err.find("the result is not trusted"), std::string::npos)
+        << colmap.err;
+    EXPECT_EQ(ReadFileToString(folder / "sparse" / "images.bin"), before);
+  } else {
+    const PoseMetrics by_colmap = Score(ReadModel(folder / "sparse"), folder);
+    colmap_score = Describe("colmap", by_colmap);
+    EXPECT_GT(by_colmap.rotation_deg.mean, refined.rotation_deg.mean)
+        << "the rig refiner should beat colmap's bundle_adjuster here\n"
+        << scores << colmap_score;
   }
-  EXPECT_GT(by_colmap.rotation_deg.mean, refined.rotation_deg.mean)
-      << "the rig refiner should beat colmap's bundle_adjuster here\n"
-      << scores << Describe("colmap", by_colmap);
-  std::fputs(
-      (scores + Describe("prior", by_prior) + Describe("colmap", by_colmap))
-          .c_str(),
-      stdout);
+  std::fputs((scores + Describe("prior", by_prior) + colmap_score).c_str(),
+             stdout);
   EXPECT_FALSE(fs::exists(folder / "sparse" / "rig_refined.yaml"));
 }
 
