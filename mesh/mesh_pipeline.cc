@@ -1,6 +1,9 @@
 #include "mesh/mesh_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +21,38 @@ using nlohmann::json;
 
 namespace ento3d {
 namespace {
+
+// Puts the faces in a canonical order: each face starts at its smallest
+// vertex index (orientation kept) and the faces are sorted. CGAL's advancing
+// front breaks ties by memory address, so the same cloud can come out with
+// the same faces in another order; sorting makes the repair's input and the
+// written files depend on the cloud alone (a resumed run then writes the
+// same bytes as an uninterrupted one).
+void SortFaces(TriangleMesh* mesh) {
+  for (Eigen::Vector3i& f : mesh->faces) {
+    int first = 0;
+    for (int k = 1; k < 3; ++k)
+      if (f[k] < f[first]) first = k;
+    f = Eigen::Vector3i(f[first], f[(first + 1) % 3], f[(first + 2) % 3]);
+  }
+  std::vector<size_t> order(mesh->faces.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  auto key = [&](size_t i) {
+    const Eigen::Vector3i& f = mesh->faces[i];
+    return std::make_tuple(f[0], f[1], f[2]);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return key(a) < key(b); });
+  std::vector<Eigen::Vector3i> faces;
+  std::vector<int32_t> labels;
+  faces.reserve(order.size());
+  for (size_t i : order) {
+    faces.push_back(mesh->faces[i]);
+    if (!mesh->face_labels.empty()) labels.push_back(mesh->face_labels[i]);
+  }
+  mesh->faces = std::move(faces);
+  if (!mesh->face_labels.empty()) mesh->face_labels = std::move(labels);
+}
 
 double Since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -189,6 +224,7 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   TriangleMesh mesh =
       ReconstructSurface(clean, options.surface, &s.surface, source);
   LogInfo(s.surface.Report());
+  SortFaces(&mesh);
   mesh = RepairMesh(mesh, options.repair, &s.repair, source + " (surface)");
   LogInfo(s.repair.Report());
   mesh =
@@ -202,6 +238,7 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   } else {
     s.colour.source = "none";
   }
+  SortFaces(&mesh);
   s.topology = AnalyzeTopology(mesh);
 
   fs::create_directories(out_dir);
