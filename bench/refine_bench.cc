@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "bench/pose_bench_row.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "core/error.h"
 #include "core/rig_config_io.h"
@@ -39,36 +40,12 @@
 
 using ento3d::bench::Median;
 using ento3d::bench::PeakRssMiB;
+using ento3d::bench::PoseRow;
+using ento3d::bench::ScorePoses;
 using ento3d::bench::SecondsSince;
 
 namespace fs = std::filesystem;
 using namespace ento3d;
-
-namespace {
-
-struct Row {
-  std::string name;
-  double rotation_mean = 0, rotation_max = 0, centre_mean = 0, centre_max = 0;
-  double reprojection_px = 0;
-  size_t points = 0;
-  size_t registered = 0;
-  std::vector<double> seconds;        // whole variant, per run
-  std::vector<double> solve_seconds;  // our adjustments: Ceres only
-};
-
-void Score(const Reconstruction& estimate, const Reconstruction& truth,
-           Row* row) {
-  PoseMetricsOptions options;
-  options.align = true;
-  const PoseMetrics m = EvaluatePoses(estimate, truth, {}, options);
-  row->rotation_mean = m.rotation_deg.mean;
-  row->rotation_max = m.rotation_deg.max;
-  row->centre_mean = m.centre_mm.mean;
-  row->centre_max = m.centre_mm.max;
-  row->registered = m.images.size();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   int width = 640, tilts = 3, pans = 20, runs = 1;
@@ -125,11 +102,11 @@ int main(int argc, char** argv) {
     const RigConfig nominal = LoadRigConfig(folder / "rig.yaml");
     const RigConfig true_rig = LoadRigConfig(folder / "truth/rig_true.yaml");
     const Reconstruction truth = ReadPosesJson(folder / "truth/poses.json");
-    std::vector<Row> rows;
+    std::vector<PoseRow> rows;
 
-    Row priors;
+    PoseRow priors;
     priors.name = "priors";
-    Score(RigModel(nominal).MakeReconstruction(0), truth, &priors);
+    ScorePoses(RigModel(nominal).MakeReconstruction(0), truth, &priors);
     rows.push_back(priors);
 
     ColmapRefineOptions base;
@@ -143,7 +120,7 @@ int main(int argc, char** argv) {
     RigBundleAdjustmentSummary rig_summary;
     auto variant = [&](const std::string& name, ColmapRefineOptions options,
                        const std::string& adjust) {
-      Row row;
+      PoseRow row;
       row.name = name;
       for (int run = 0; run < runs; ++run) {
         double solve = 0;
@@ -183,7 +160,7 @@ int main(int argc, char** argv) {
         row.reprojection_px = s.reprojection_after_px;
         row.points = s.final_points;
       }
-      Score(ReadModel(folder / "sparse"), truth, &row);
+      ScorePoses(ReadModel(folder / "sparse"), truth, &row);
       rows.push_back(row);
     };
     ColmapRefineOptions naive = base;
@@ -192,7 +169,7 @@ int main(int argc, char** argv) {
     variant("colmap-1", naive, "");
     variant("colmap-3", base, "");
     if (!skip_mapper) {
-      Row row;
+      PoseRow row;
       row.name = "mapper";
       try {
         ColmapRefineSummary s;
@@ -201,7 +178,7 @@ int main(int argc, char** argv) {
         row.seconds.push_back(SecondsSince(t0));
         row.reprojection_px = s.reprojection_after_px;
         row.points = s.final_points;
-        Score(mapped, truth, &row);
+        ScorePoses(mapped, truth, &row);
       } catch (const Error& e) {
         std::fprintf(stderr, "mapper failed: %s\n", e.what());
       }
@@ -222,7 +199,7 @@ int main(int argc, char** argv) {
         "| variant | views | rot mean (deg) | rot max | centre mean (mm) | "
         "centre max | reproj (px) | points | time (s) | solve (s) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n");
-    for (const Row& r : rows) {
+    for (const PoseRow& r : rows) {
       std::printf(
           "| %s | %zu | %.4f | %.4f | %.4f | %.4f | %.3f | %zu | %.1f | "
           "%.2f |\n",

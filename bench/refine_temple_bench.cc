@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "bench/pose_bench_row.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "colmap_bridge/middlebury.h"
 #include "core/error.h"
@@ -37,33 +38,14 @@ using ento3d::bench::Clock;
 using ento3d::bench::CpuSeconds;
 using ento3d::bench::Median;
 using ento3d::bench::PeakRssMiB;
+using ento3d::bench::PoseRow;
+using ento3d::bench::ScorePoses;
 using ento3d::bench::SecondsSince;
 
 namespace fs = std::filesystem;
 using namespace ento3d;
 
 namespace {
-
-struct Row {
-  std::string name;
-  double rotation_mean = 0, rotation_max = 0, centre_mean = 0, centre_max = 0;
-  double reprojection_px = 0;
-  size_t points = 0, registered = 0;
-  std::vector<double> seconds;
-  std::string note;
-};
-
-void Score(const Reconstruction& estimate, const Reconstruction& given,
-           Row* row) {
-  PoseMetricsOptions options;
-  options.align = true;
-  const PoseMetrics m = EvaluatePoses(estimate, given, {}, options);
-  row->rotation_mean = m.rotation_deg.mean;
-  row->rotation_max = m.rotation_deg.max;
-  row->centre_mean = m.centre_mm.mean;
-  row->centre_max = m.centre_mm.max;
-  row->registered = m.images.size();
-}
 
 // The point nearest to all optical axes (the object the ring looks at).
 Eigen::Vector3d AxesFocus(const Reconstruction& model) {
@@ -194,15 +176,15 @@ int main(int argc, char** argv) {
     const double matching_cpu = CpuSeconds(RUSAGE_CHILDREN) - cpu0;
     base.reuse_matches = true;
 
-    std::vector<Row> rows;
-    Row prior_row;
+    std::vector<PoseRow> rows;
+    PoseRow prior_row;
     prior_row.name = "priors";
-    Score(priors, given, &prior_row);
+    ScorePoses(priors, given, &prior_row);
     rows.push_back(prior_row);
 
     auto variant = [&](const std::string& name, ColmapRefineOptions options,
                        bool pose_prior) {
-      Row row;
+      PoseRow row;
       row.name = name;
       try {
         for (int run = 0; run < runs; ++run) {
@@ -227,7 +209,7 @@ int main(int argc, char** argv) {
           row.points = s.final_points;
           row.note = s.stopped_early;
         }
-        Score(ReadModel(work / "sparse"), given, &row);
+        ScorePoses(ReadModel(work / "sparse"), given, &row);
       } catch (const Error& e) {
         row.note = e.what();
       }
@@ -246,7 +228,7 @@ int main(int argc, char** argv) {
     loose.uncertainty.position_mm = shift_percent / 100.0 * distance;
     variant("prior, centre sigma = shift", loose, true);
     if (!skip_mapper) {
-      Row row;
+      PoseRow row;
       row.name = "mapper";
       try {
         for (int run = 0; run < runs; ++run) {
@@ -256,7 +238,7 @@ int main(int argc, char** argv) {
           row.seconds.push_back(SecondsSince(t0));
           row.reprojection_px = s.reprojection_after_px;
           row.points = s.final_points;
-          Score(mapped, given, &row);
+          ScorePoses(mapped, given, &row);
         }
       } catch (const Error& e) {
         row.note = e.what();
@@ -279,7 +261,7 @@ int main(int argc, char** argv) {
         "reproj (px) | points | time (s, median of %d) |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n",
         runs);
-    for (const Row& r : rows) {
+    for (const PoseRow& r : rows) {
       std::printf(
           "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu "
           "| %.1f |%s%s\n",
