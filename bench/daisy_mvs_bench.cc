@@ -7,7 +7,13 @@
 //   ento3d synth --out /tmp/s1600 --width 1600 --height 1200 --slices 1
 //       --with-masks
 //   daisy_mvs_bench /tmp/s1600 [--stride N] [--runs R] [--radius PX]
-//   [--no-strict]
+//   [--no-strict] [--ncc-radius PX] [--ncc-search PX] [--ncc-margin PX]
+//   [--no-fill] [--no-hmask] [--shading-sigma S] [--refine-steps N]
+//   [--truth-check]
+// Also per-view depth errors per part against truth/depth (signed: a bias
+// shows there first). --truth-check adds two checks of the render itself:
+// that the true depth maps agree across views, and where single-pixel
+// photo-consistency is best along the true rays.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -70,13 +76,208 @@ void PrintScores(const char* carving, const CloudMetrics& metrics,
   }
 }
 
+// Per-view depth against the true depth maps (truth/depth/NAME.pfm, at
+// full resolution; the strided map's pixel (c, r) is image pixel (c s, r s)):
+// the error in ground pixels of the view (depth difference over the pixel's
+// footprint depth / focal), per part (truth/labels): signed median (a bias),
+// median absolute, the shares within 0.5 and 2 px and signed percentiles.
+void PrintDepthErrors(const fs::path& folder, const std::vector<MvsView>& views,
+                      const std::vector<ViewDepth>& depths) {
+  constexpr int kParts = 5;  // SpecimenPart values; 0 = all
+  std::vector<std::vector<double>> errors(kParts);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const ViewDepth& vd = depths[i];
+    if (vd.depth.empty()) continue;
+    const fs::path truth_path =
+        folder / "truth" / "depth" / (views[i].name + ".pfm");
+    const fs::path labels_path =
+        folder / "truth" / "labels" / (views[i].name + ".png");
+    if (!fs::exists(truth_path) || !fs::exists(labels_path)) return;
+    const cv::Mat truth = ReadFloatMap(truth_path);
+    const cv::Mat labels = ReadImage(labels_path, ImageReadMode::kGray);
+    const double focal = views[i].camera.MeanFocalLength();
+    for (int r = 0; r < vd.depth.rows; ++r) {
+      for (int c = 0; c < vd.depth.cols; ++c) {
+        const float d = vd.depth.at<float>(r, c);
+        const int x = c * vd.stride, y = r * vd.stride;
+        if (d <= 0 || y >= truth.rows || x >= truth.cols) continue;
+        const float t = truth.at<float>(y, x);
+        if (t <= 0) continue;
+        const double e = (d - t) / (t / focal);
+        errors[0].push_back(e);
+        const int part = labels.at<uint8_t>(y, x);
+        if (part > 0 && part < kParts) errors[part].push_back(e);
+      }
+    }
+  }
+  if (errors[0].empty()) return;
+  std::printf(
+      "\nview depths vs truth, ground px (signed: + = behind the surface)\n"
+      "%-9s %8s %8s %8s %7s %7s   signed 5/25/75/95 %%\n",
+      "part", "pixels", "signed", "|error|", "<=0.5", "<=2");
+  const char* names[kParts] = {"all", "body", "legs", "antennae", "wings"};
+  for (int part = 0; part < kParts; ++part) {
+    std::vector<double>& e = errors[part];
+    if (e.empty()) continue;
+    std::sort(e.begin(), e.end());
+    std::vector<double> magnitude;
+    for (double v : e) magnitude.push_back(std::abs(v));
+    const size_t n = e.size();
+    auto share = [&](double limit) {
+      return std::count_if(magnitude.begin(), magnitude.end(),
+                           [&](double m) { return m <= limit; }) /
+             static_cast<double>(n);
+    };
+    auto at = [&](double q) { return e[static_cast<size_t>(q * (n - 1))]; };
+    std::printf(
+        "%-9s %8zu %+8.3f %8.3f %7.3f %7.3f   %+.2f %+.2f %+.2f %+.2f\n",
+        names[part], n, at(0.5), Median(magnitude), share(0.5), share(2.0),
+        at(0.05), at(0.25), at(0.75), at(0.95));
+  }
+}
+
+// Whether the true depth maps agree with each other under the loaded poses:
+// view i's true points projected into its first neighbour, against that
+// view's true depth there (nearest pixel), signed, in ground px.
+void TruthGeometryCheck(const fs::path& folder,
+                        const std::vector<MvsView>& views,
+                        const BoundingSphere& sphere) {
+  std::vector<cv::Mat> truth;
+  for (const MvsView& v : views)
+    truth.push_back(
+        ReadFloatMap(folder / "truth" / "depth" / (v.name + ".pfm")));
+  std::vector<double> diff;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const auto nbrs =
+        SelectNeighbours(views, static_cast<int>(i), sphere, 1, 5, 50);
+    if (nbrs.empty()) continue;
+    const MvsView& a = views[i];
+    const MvsView& b = views[nbrs[0]];
+    const Rigid3 b_from_a = b.cam_from_world * a.cam_from_world.Inverse();
+    for (int y = 0; y < truth[i].rows; y += 3) {
+      for (int x = 0; x < truth[i].cols; x += 3) {
+        const float d = truth[i].at<float>(y, x);
+        if (d <= 0) continue;
+        const Eigen::Vector3d p =
+            b_from_a *
+            (a.camera.RayFromPixel(Eigen::Vector2d(x + 0.5, y + 0.5)) * d);
+        const Eigen::Vector2d px = b.camera.ImgFromCam(p.head<2>() / p.z());
+        const int u = static_cast<int>(std::floor(px.x())),
+                  v = static_cast<int>(std::floor(px.y()));
+        if (u < 0 || v < 0 || u >= truth[i].cols || v >= truth[i].rows)
+          continue;
+        const float db = truth[nbrs[0]].at<float>(v, u);
+        if (db <= 0) continue;
+        // Depth of b's pixel-centre ray at the same point, vs p.z().
+        const double e = (db - p.z()) / (p.z() / b.camera.MeanFocalLength());
+        if (std::abs(e) < 3) diff.push_back(e);
+      }
+    }
+  }
+  if (diff.empty()) return;
+  std::sort(diff.begin(), diff.end());
+  std::printf(
+      "truth geometry check (%zu points): signed percentiles 10/25/50/75/90 "
+      "%+.3f %+.3f %+.3f %+.3f %+.3f gpx\n",
+      diff.size(), diff[diff.size() / 10], diff[diff.size() / 4],
+      diff[diff.size() / 2], diff[3 * diff.size() / 4],
+      diff[9 * diff.size() / 10]);
+}
+
+// Single-pixel photo-consistency of the images themselves: the mean squared
+// grey difference between a reference pixel and its bilinear projection
+// into each neighbour, with the true depth moved by m/4 ground pixels, per
+// part, over all pixels and over interior ones (5 x 5 neighbourhoods of one
+// part and continuous depth in both views). A minimum off m = 0 over
+// interior pixels would mean the renders disagree with their geometry;
+// over all pixels it shows how mixed pixels at edges pull toward the back.
+void TruthPixelCheck(const fs::path& folder, const std::vector<MvsView>& views,
+                     const BoundingSphere& sphere) {
+  constexpr int kHalf = 10, kParts = 5;
+  std::vector<std::vector<double>> ssd(2 * kParts,
+                                       std::vector<double>(2 * kHalf + 1));
+  std::vector<long> count(2 * kParts, 0);
+  std::vector<cv::Mat> truth, labels, gray;
+  for (const MvsView& v : views) {
+    truth.push_back(
+        ReadFloatMap(folder / "truth" / "depth" / (v.name + ".pfm")));
+    labels.push_back(ReadImage(folder / "truth" / "labels" / (v.name + ".png"),
+                               ImageReadMode::kGray));
+    cv::Mat g;
+    v.gray.convertTo(g, CV_32F);
+    gray.push_back(g);
+  }
+  for (size_t i = 0; i < views.size(); ++i) {
+    const MvsView& a = views[i];
+    const double f = a.camera.MeanFocalLength();
+    for (int j :
+         SelectNeighbours(views, static_cast<int>(i), sphere, 4, 5, 50)) {
+      const MvsView& b = views[j];
+      const Rigid3 b_from_a = b.cam_from_world * a.cam_from_world.Inverse();
+      const cv::Mat& tb = truth[j];
+      for (int y = 2; y + 2 < truth[i].rows; y += 4) {
+        for (int x = 2; x + 2 < truth[i].cols; x += 4) {
+          const float d = truth[i].at<float>(y, x);
+          const int part = labels[i].at<uint8_t>(y, x);
+          if (d <= 0 || part <= 0 || part >= kParts) continue;
+          const Eigen::Vector3d ray =
+              a.camera.RayFromPixel(Eigen::Vector2d(x + 0.5, y + 0.5));
+          const Eigen::Vector3d p0 = b_from_a * (ray * d);
+          const Eigen::Vector2d q0 = b.camera.ImgFromCam(p0.head<2>() / p0.z());
+          const int u = static_cast<int>(q0.x()), v = static_cast<int>(q0.y());
+          if (u < 2 || v < 2 || u + 2 >= tb.cols || v + 2 >= tb.rows) continue;
+          const double tol = 3 * p0.z() / f;
+          if (std::abs(tb.at<float>(v, u) - p0.z()) > tol) continue;  // hidden
+          bool interior = true;
+          for (int dy = -2; dy <= 2; ++dy) {
+            for (int dx = -2; dx <= 2; ++dx) {
+              interior &=
+                  labels[i].at<uint8_t>(y + dy, x + dx) == part &&
+                  std::abs(truth[i].at<float>(y + dy, x + dx) - d) < tol &&
+                  std::abs(tb.at<float>(v + dy, u + dx) - tb.at<float>(v, u)) <
+                      tol;
+            }
+          }
+          for (int m = -kHalf; m <= kHalf; ++m) {
+            const Eigen::Vector3d p =
+                b_from_a * (ray * (d * (1 + 0.25 * m / f)));
+            const Eigen::Vector2d q = b.camera.ImgFromCam(p.head<2>() / p.z());
+            cv::Mat patch;
+            cv::getRectSubPix(gray[j], cv::Size(1, 1),
+                              cv::Point2f(q.x() - 0.5, q.y() - 0.5), patch);
+            const double e = patch.at<float>(0, 0) - gray[i].at<float>(y, x);
+            ssd[part][m + kHalf] += e * e;
+            if (interior) ssd[kParts + part][m + kHalf] += e * e;
+          }
+          ++count[part];
+          if (interior) ++count[kParts + part];
+        }
+      }
+    }
+  }
+  const char* names[kParts] = {"", "body", "legs", "antennae", "wings"};
+  std::printf(
+      "\nphoto-consistency of the images at the true depth + m/4 "
+      "ground px (mean squared grey difference, single pixels)\n");
+  for (int k = 0; k < 2 * kParts; ++k) {
+    if (count[k] == 0) continue;
+    const auto best = std::min_element(ssd[k].begin(), ssd[k].end());
+    std::printf("  %-8s %-8s %7ld pixels: minimum at m = %+d (%+.2f px)\n",
+                names[k % kParts], k < kParts ? "all" : "interior", count[k],
+                static_cast<int>(best - ssd[k].begin()) - kHalf,
+                0.25 * (static_cast<int>(best - ssd[k].begin()) - kHalf));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: daisy_mvs_bench SYNTH_FOLDER [--stride N] [--runs R] "
-                 "[--radius PX] [--no-strict]\n");
+                 "[--radius PX] [--no-strict] [--ncc-radius PX] [--ncc-search "
+                 "PX] [--ncc-margin PX] [--no-fill] [--no-hmask] "
+                 "[--shading-sigma S] [--refine-steps N] [--truth-check]\n");
     return 2;
   }
   const fs::path folder = argv[1];
@@ -85,6 +286,7 @@ int main(int argc, char** argv) {
   int runs = 1;
   bool strict = true;
   int radius = 0;  // 0: the paper's 15 px scaled to the image width
+  bool truth_check = false;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--stride") && i + 1 < argc)
       options.stride = std::atoi(argv[++i]);
@@ -92,8 +294,24 @@ int main(int argc, char** argv) {
       runs = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--radius") && i + 1 < argc)
       radius = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--shading-sigma") && i + 1 < argc)
+      options.shading_removal_sigma = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ncc-radius") && i + 1 < argc)
+      options.ncc_window_radius = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ncc-margin") && i + 1 < argc)
+      options.ncc_silhouette_margin_px = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-fill"))
+      options.fill_background = false;
+    else if (!std::strcmp(argv[i], "--no-hmask"))
+      options.mask_descriptor_histograms = false;
+    else if (!std::strcmp(argv[i], "--ncc-search") && i + 1 < argc)
+      options.ncc_search_ground_px = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--refine-steps") && i + 1 < argc)
+      options.refinement_steps = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-strict"))
       strict = false;
+    else if (!std::strcmp(argv[i], "--truth-check"))
+      truth_check = true;
   }
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
@@ -132,6 +350,11 @@ int main(int argc, char** argv) {
         "%.2f GB\n",
         ground_px_mm, seconds[seconds.size() / 2], seconds.size(), peak_gb);
     std::printf("%s", tolerant.summary.Report().c_str());
+    PrintDepthErrors(folder, views, tolerant.depths);
+    if (truth_check) {
+      TruthGeometryCheck(folder, views, tolerant.summary.sphere);
+      TruthPixelCheck(folder, views, tolerant.summary.sphere);
+    }
     std::printf("\n%-8s %-9s %9s %8s  %-17s  %-17s\n", "carving", "part",
                 "points", "acc(px)", "tau=1px P/C/F", "tau=2px P/C/F");
     PrintScores("tolerant", EvaluateCloud(tolerant.fused, mesh, metric_options),

@@ -180,9 +180,9 @@ void AddDensifyCommand(CLI::App& app) {
                   "Depth agreement tolerance, in ground pixels")
       ->capture_default_str();
   cmd->add_option("--daisy-radius", m.daisy.radius,
-                  "DAISY descriptor radius in pixels (default: 15 at the "
+                  "DAISY descriptor radius in pixels (default: 8 at the "
                   "rig's 2736 px width, scaled to the image width, at least "
-                  "8)")
+                  "4; the paper's is 15)")
       ->each(
           [mvs = &m](const std::string&) { mvs->auto_daisy_radius = false; });
   cmd->add_option("--shading-sigma", m.shading_removal_sigma,
@@ -192,6 +192,18 @@ void AddDensifyCommand(CLI::App& app) {
   cmd->add_option("--refine-steps", m.refinement_steps,
                   "Sub-sample refinement steps per sample (0 = parabola only)")
       ->capture_default_str();
+  cmd->add_option("--ncc-radius", m.ncc_window_radius,
+                  "Photometric refinement window radius in pixels (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--ncc-search-px", m.ncc_search_ground_px,
+                  "Photometric refinement search range, +- ground pixels")
+      ->capture_default_str();
+  cmd->add_option("--ncc-margin-px", m.ncc_silhouette_margin_px,
+                  "Pixels at the mask's edge left out of refinement windows")
+      ->capture_default_str();
+  cmd->add_flag("!--no-histogram-mask", m.mask_descriptor_histograms,
+                "Compare all descriptor histograms, also those on the "
+                "background around thin parts");
   cmd->add_option("--cross-view", m.cross_view_min_views,
                   "Neighbour depth maps that must confirm a depth (0 = off)")
       ->capture_default_str();

@@ -8,8 +8,10 @@ add_library(ento3d_daisy_mvs
   daisy_reference.cc
   depth_consistency.cc
   epipolar_matcher.cc
+  image_preparation.cc
   mvs_options.cc
   mvs_view.cc
+  photometric_refinement.cc
   view_depth.cc
   view_depth_store.cc
 )
@@ -20,4 +22,5 @@ target_link_libraries(ento3d_daisy_mvs
 target_compile_options(ento3d_daisy_mvs PRIVATE $<$<CONFIG:Release>:-O3>)
 
 ento3d_add_test(daisy_mvs daisy_descriptor SOURCES daisy_descriptor_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)

@@ -70,4 +70,22 @@ inline int DaisyDistanceSquared(const uint8_t* a, const uint8_t* b, int size) {
   return sum;
 }
 
+// The same over the histograms whose bit is set in `histograms` (bit h =
+// histogram h of `orientations` values), scaled by all / used so that it
+// compares with full distances (for the ratio test and score sigma).
+inline int MaskedDaisyDistanceSquared(const uint8_t* a, const uint8_t* b,
+                                      int num_histograms, int orientations,
+                                      uint64_t histograms, int used) {
+  int sum = 0;
+  for (int h = 0; h < num_histograms; ++h) {
+    if (((histograms >> h) & 1) == 0) continue;
+    const int begin = h * orientations;
+    for (int i = begin; i < begin + orientations; ++i) {
+      const int d = static_cast<int>(a[i]) - static_cast<int>(b[i]);
+      sum += d * d;
+    }
+  }
+  return sum * num_histograms / used;
+}
+
 }  // namespace ento3d

@@ -183,5 +183,16 @@ TEST(DenseDaisy, DescriptorsFollowTheTexture) {
   EXPECT_GT(other, 20000);  // squared distance > 0.3 of a maximum of 50
 }
 
+// Masked distances by hand: all histograms = the plain distance; one of two
+// histograms = its own sum, doubled (scaled by all / used).
+TEST(DaisyDescriptor, MaskedDistanceLeavesOutHistogramsAndRescales) {
+  const uint8_t a[4] = {10, 20, 30, 40};
+  const uint8_t b[4] = {13, 16, 30, 50};  // squares: 9 16 | 0 100
+  EXPECT_EQ(DaisyDistanceSquared(a, b, 4), 125);
+  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b11, 2), 125);
+  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b01, 1), 50);
+  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b10, 1), 200);
+}
+
 }  // namespace
 }  // namespace ento3d

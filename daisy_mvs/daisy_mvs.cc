@@ -18,6 +18,8 @@
 #include "daisy_mvs/colmap_depth_map.h"
 #include "daisy_mvs/depth_consistency.h"
 #include "daisy_mvs/epipolar_matcher.h"
+#include "daisy_mvs/image_preparation.h"
+#include "daisy_mvs/photometric_refinement.h"
 
 namespace ento3d {
 namespace {
@@ -25,18 +27,6 @@ namespace {
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
       .count();
-}
-
-// The image divided by its local mean (Gaussian of `sigma`), scaled to
-// 8 bits around 128: texture without the smooth, view-dependent shading.
-cv::Mat RemoveShading(const cv::Mat& gray, double sigma) {
-  if (sigma <= 0) return gray;
-  cv::Mat value, mean;
-  gray.convertTo(value, CV_32F, 1.0, 1.0);
-  cv::GaussianBlur(value, mean, cv::Size(0, 0), sigma);
-  cv::Mat ratio = value / mean, out;
-  ratio.convertTo(out, CV_8U, 96.0, 32.0);  // ratio 1 -> 128
-  return out;
 }
 
 // Dense descriptors of the views in flight, least recently used evicted
@@ -53,9 +43,13 @@ class DescriptorCache {
     if (it == entries_.end()) {
       const auto start = std::chrono::steady_clock::now();
       const cv::Rect roi = cv::boundingRect(masks_[view]);
-      auto dense = std::make_unique<DenseDaisy>(ComputeDenseDaisy(
-          RemoveShading(views_[view].gray, options_.shading_removal_sigma),
-          masks_[view], roi, options_.daisy));
+      const MvsView& v = views_[view];
+      auto dense = std::make_unique<DenseDaisy>(
+          ComputeDenseDaisy(RemoveShading(options_.fill_background
+                                              ? FillBackground(v.gray, v.mask)
+                                              : v.gray,
+                                          options_.shading_removal_sigma),
+                            masks_[view], roi, options_.daisy));
       *seconds_ += Seconds(start);
       bytes_ += dense->MemoryBytes();
       it = entries_.emplace(view, std::move(dense)).first;
@@ -224,7 +218,8 @@ std::string DaisyMvsSummary::Report() const {
       << " views with depth, " << fused_points << " fused points ("
       << removed_by_masks << " removed by the masks)\n"
       << "  pair depths: " << accepted_pair_depths << " of " << matched_pixels
-      << " pixels unambiguous; " << consistent_depths << " consistent; "
+      << " pixels unambiguous; " << consistent_depths << " consistent ("
+      << photometrically_refined << " refined by NCC); "
       << descriptor_comparisons << " descriptor comparisons; "
       << removed_by_cross_view << " removed by cross-view consistency\n"
       << "  DAISY radius: " << daisy_radius << " px; " << matched_views
@@ -234,7 +229,8 @@ std::string DaisyMvsSummary::Report() const {
       << ") radius " << sphere.radius << "\n"
       << "  time: descriptors " << seconds_descriptors << " s, matching "
       << seconds_matching << " s, consistency " << seconds_consistency
-      << " s, fusion " << seconds_fusion << " s, total " << seconds_total
+      << " s, NCC refinement " << seconds_refinement << " s, fusion "
+      << seconds_fusion << " s, total " << seconds_total
       << " s; descriptor memory peak " << peak_descriptor_gb << " GB\n";
   for (const std::string& w : warnings) out << "  warning: " << w << "\n";
   return out.str();
@@ -332,7 +328,7 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       const auto t = std::chrono::steady_clock::now();
       PairMatchStats stats;
       pairs.push_back(MatchPair(views[i], ref_desc, masks[i], views[j],
-                                nbr_desc, summary.sphere, options, &stats));
+                                nbr_desc, summary.sphere, resolved, &stats));
       summary.seconds_matching += Seconds(t);
       summary.matched_pixels += stats.pixels;
       view_pixels += stats.pixels_in_range;
@@ -352,6 +348,15 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
         CombinePairDepths(pairs, views[i].camera.MeanFocalLength(), options);
     summary.seconds_consistency += Seconds(t);
     summary.consistent_depths += cv::countNonZero(vd.depth > 0);
+    {
+      const auto t_ncc = std::chrono::steady_clock::now();
+      std::vector<const MvsView*> neighbour_views;
+      for (int j : neighbours) neighbour_views.push_back(&views[j]);
+      const PhotometricRefinementStats ncc =
+          RefineDepthsPhotometrically(views[i], neighbour_views, options, &vd);
+      summary.photometrically_refined += ncc.refined;
+      summary.seconds_refinement += Seconds(t_ncc);
+    }
     if (run.store != nullptr) run.store->Save(views[i].name, key, vd);
     result.depths[i] = std::move(vd);
     progress.Advance();

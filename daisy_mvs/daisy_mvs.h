@@ -26,13 +26,15 @@ struct DaisyMvsSummary {
   long matched_pixels = 0;            // reference pixels tried, all pairs
   long accepted_pair_depths = 0;      // passed the ratio test
   long descriptor_comparisons = 0;
-  long consistent_depths = 0;      // passed the consistency test
-  long removed_by_cross_view = 0;  // then failed the cross-view test
+  long consistent_depths = 0;        // passed the consistency test
+  long photometrically_refined = 0;  // then moved by NCC refinement
+  long removed_by_cross_view = 0;    // then failed the cross-view test
   long fused_points = 0;
   long removed_by_masks = 0;
   double seconds_descriptors = 0;
   double seconds_matching = 0;
   double seconds_consistency = 0;
+  double seconds_refinement = 0;
   double seconds_fusion = 0;
   double seconds_total = 0;
   double peak_descriptor_gb = 0;

@@ -14,6 +14,7 @@
 #include "core/test_util.h"
 #include "daisy_mvs/colmap_depth_map.h"
 #include "daisy_mvs/epipolar_matcher.h"
+#include "daisy_mvs/photometric_refinement.h"
 
 namespace ento3d {
 namespace {
@@ -164,6 +165,68 @@ TEST(DaisyMvs, RecoversSphereDepth) {
   std::sort(radial.begin(), radial.end());
   EXPECT_LT(radial[radial.size() / 2], 0.15);  // ~1 ground pixel = 0.15 mm
   EXPECT_TRUE(result.fused.IsConsistent());
+}
+
+// Depths moved 2 ground pixels behind (or 1.5 in front of) the sphere come
+// back to it, without bias; with the window radius 0 nothing moves.
+TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
+  const SphereScene scene = MakeScene(20);
+  BoundingSphere sphere;
+  sphere.radius = 12;
+  const int reference = 1;
+  std::vector<const MvsView*> neighbours;
+  for (int j : SelectNeighbours(scene.views, reference, sphere, 4, 5, 50))
+    neighbours.push_back(&scene.views[j]);
+  const MvsView& ref = scene.views[reference];
+  const double focal = ref.camera.MeanFocalLength();
+  constexpr int kStride = 2;
+  for (double offset_px : {2.0, -1.5}) {
+    ViewDepth vd;
+    vd.stride = kStride;
+    vd.depth = cv::Mat::zeros(ref.gray.rows / kStride, ref.gray.cols / kStride,
+                              CV_32F);
+    const cv::Mat& truth = scene.true_depths[reference];
+    for (int r = 0; r < vd.depth.rows; ++r)
+      for (int c = 0; c < vd.depth.cols; ++c)
+        if (ref.mask.at<uint8_t>(r * kStride, c * kStride))
+          vd.depth.at<float>(r, c) = truth.at<float>(r * kStride, c * kStride) *
+                                     static_cast<float>(1 + offset_px / focal);
+    const cv::Mat before = vd.depth.clone();
+    DaisyMvsOptions off;
+    off.ncc_window_radius = 0;
+    EXPECT_EQ(RefineDepthsPhotometrically(ref, neighbours, off, &vd).refined,
+              0);
+    EXPECT_EQ(cv::norm(vd.depth, before, cv::NORM_INF), 0.0);
+
+    const PhotometricRefinementStats stats =
+        RefineDepthsPhotometrically(ref, neighbours, DaisyMvsOptions(), &vd);
+    // Most move; near the silhouette the minimum may lie at the bound.
+    EXPECT_GT(stats.refined, 0.6 * stats.depths);
+    std::vector<double> signed_error, error;  // of the depths that moved
+    for (int r = 0; r < vd.depth.rows; ++r) {
+      for (int c = 0; c < vd.depth.cols; ++c) {
+        const float d = vd.depth.at<float>(r, c);
+        if (d <= 0 || d == before.at<float>(r, c)) continue;
+        const double t = truth.at<float>(r * kStride, c * kStride);
+        signed_error.push_back((d - t) / (t / focal));
+        error.push_back(std::abs(signed_error.back()));
+      }
+    }
+    ASSERT_GT(error.size(), 500u);
+    std::sort(error.begin(), error.end());
+    std::sort(signed_error.begin(), signed_error.end());
+    SCOPED_TRACE(offset_px);
+    std::printf(
+        "offset %+.1f px: %ld of %ld refined (%ld at the search bound), "
+        "median |error| %.3f px, signed %+.3f\n",
+        offset_px, stats.refined, stats.depths, stats.at_bound,
+        error[error.size() / 2], signed_error[signed_error.size() / 2]);
+    // Measured with the defaults: median |error| 0.44 px, signed +0.02 from
+    // +2 px; 0.45 and -0.003 from -1.5 px (unbiased; the spread is that of
+    // a 5 x 5 window on this smooth texture, whose minimum is broad).
+    EXPECT_LT(error[error.size() / 2], 0.6);
+    EXPECT_LT(std::abs(signed_error[signed_error.size() / 2]), 0.15);
+  }
 }
 
 TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {

@@ -38,11 +38,60 @@ double DepthAt(const Segment& seg, const Eigen::Vector2d& u) {
   return (seg.a[k] - u[k] * seg.a.z()) / (u[k] * seg.b.z() - seg.b[k]);
 }
 
+// Which histograms of a reference descriptor are compared: those whose grid
+// point lies on the specimen (the reference's mask), so that a thin part's
+// descriptor is not matched by the background around it. All of them when
+// the mask is empty, full, or leaves fewer than kMinHistograms.
+struct HistogramMask {
+  static constexpr int kMinHistograms = 9;
+  bool all = true;
+  uint64_t bits = ~uint64_t{0};
+  int used = 0, total = 0, orientations = 1;
+
+  bool Uses(int value_index) const {
+    return all || ((bits >> (value_index / orientations)) & 1);
+  }
+  double Scale(double sum) const { return all ? sum : sum * total / used; }
+  int Distance(const uint8_t* a, const uint8_t* b, int size) const {
+    return all ? DaisyDistanceSquared(a, b, size)
+               : MaskedDaisyDistanceSquared(a, b, total, orientations, bits,
+                                            used);
+  }
+};
+
+HistogramMask MakeHistogramMask(const std::vector<DaisyGridPoint>& grid,
+                                int orientations, const cv::Mat& mask, int x,
+                                int y) {
+  HistogramMask hm;
+  hm.total = static_cast<int>(grid.size());
+  hm.used = hm.total;
+  hm.orientations = orientations;
+  if (mask.empty() || grid.size() > 64) return hm;
+  uint64_t bits = 0;
+  int used = 0;
+  for (size_t h = 0; h < grid.size(); ++h) {
+    const int gx = x + grid[h].dx, gy = y + grid[h].dy;
+    if (gx >= 0 && gy >= 0 && gx < mask.cols && gy < mask.rows &&
+        mask.at<uint8_t>(gy, gx) != 0) {
+      bits |= uint64_t{1} << h;
+      ++used;
+    }
+  }
+  if (used == hm.total || used < HistogramMask::kMinHistograms) return hm;
+  hm.all = false;
+  hm.bits = bits;
+  hm.used = used;
+  return hm;
+}
+
 // Squared distance (units of (1/255)^2) between the reference descriptor and
 // the neighbour's descriptor bilinearly interpolated at continuous image
 // position `px` (pixel centres at +0.5); false when a corner is missing.
+// Histograms outside the mask are left out (HistogramMask), scaled as
+// MaskedDaisyDistanceSquared.
 bool InterpolatedDistance(const uint8_t* d_ref, const DenseDaisy& nbr,
-                          const Eigen::Vector2d& px, double* distance) {
+                          const Eigen::Vector2d& px, const HistogramMask& hm,
+                          double* distance) {
   const double ux = px.x() - 0.5 - nbr.roi.x, uy = px.y() - 0.5 - nbr.roi.y;
   const int x0 = static_cast<int>(std::floor(ux)),
             y0 = static_cast<int>(std::floor(uy));
@@ -63,12 +112,13 @@ bool InterpolatedDistance(const uint8_t* d_ref, const DenseDaisy& nbr,
                       static_cast<float>(wx * wy)};
   float sum = 0;
   for (int i = 0; i < size; ++i) {
+    if (!hm.Uses(i)) continue;
     const float v = w[0] * corner[0][i] + w[1] * corner[1][i] +
                     w[2] * corner[2][i] + w[3] * corner[3][i];
     const float d = static_cast<float>(d_ref[i]) - v;
     sum += d * d;
   }
-  *distance = sum;
+  *distance = hm.Scale(sum);
   return true;
 }
 
@@ -105,6 +155,10 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   long pixels = 0, in_range = 0, accepted = 0, samples = 0;
   bool linear = true;
   for (double extra : neighbour.camera.ExtraParams()) linear &= extra == 0.0;
+  const std::vector<DaisyGridPoint> grid = DaisyGrid(options.daisy);
+  const cv::Mat no_mask;
+  const cv::Mat& histogram_mask =
+      options.mask_descriptor_histograms ? ref.mask : no_mask;
 
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : pixels, in_range, accepted, samples)
   for (int r = 0; r < rows; ++r) {
@@ -146,6 +200,8 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
           2, options.max_samples);
 
       const uint8_t* d_ref = ref_desc.At(x, y);
+      const HistogramMask hm = MakeHistogramMask(
+          grid, options.daisy.orientations, histogram_mask, x, y);
       const Eigen::Vector2d px0 = neighbour.camera.ImgFromCam(seg.u0);
       const Eigen::Vector2d px_step =
           (neighbour.camera.ImgFromCam(seg.u1) - px0) / (n - 1);
@@ -164,7 +220,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
             static_cast<unsigned>(ly) <
                 static_cast<unsigned>(nbr_desc.roi.height) &&
             nbr_desc.valid.at<uint8_t>(ly, lx) != 0) {
-          d = DaisyDistanceSquared(
+          d = hm.Distance(
               d_ref,
               nbr_desc.data.data() +
                   (static_cast<size_t>(ly) * nbr_desc.roi.width + lx) * size,
@@ -215,7 +271,8 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
           const double s = s_best + k * h;
           if (s < 0 || s > n - 1) continue;
           double d;
-          if (!InterpolatedDistance(d_ref, nbr_desc, px_at(s), &d)) continue;
+          if (!InterpolatedDistance(d_ref, nbr_desc, px_at(s), hm, &d))
+            continue;
           fine[k + steps] = d;
           if (fine_best < 0 || d < fine[fine_best]) fine_best = k + steps;
         }

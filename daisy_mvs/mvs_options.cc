@@ -13,7 +13,8 @@ DaisyOptions DaisyMvsOptions::DaisyForWidth(int width) const {
   if (auto_daisy_radius && width > 0) {
     chosen.radius = std::max(
         kMinAutoDaisyRadius,
-        static_cast<int>(std::lround(static_cast<double>(daisy.radius) * width /
+        static_cast<int>(std::lround(static_cast<double>(daisy.radius) *
+                                     kAutoRadiusScale * width /
                                      kReferenceWidthPx)));
   }
   return chosen;
@@ -32,7 +33,10 @@ std::string DaisyMvsOptions::MatchingFingerprint() const {
       << sample_step_px << " " << max_samples << " " << refinement_steps
       << " score " << score_sigma << " " << ratio_threshold << " "
       << second_best_exclusion << " consistency " << consistency_ground_px
-      << " " << min_consistent_pairs << " dilation " << mask_dilation_px;
+      << " " << min_consistent_pairs << " dilation " << mask_dilation_px
+      << " hmask " << mask_descriptor_histograms << " fill " << fill_background
+      << " ncc " << ncc_window_radius << " " << ncc_silhouette_margin_px << " "
+      << ncc_search_ground_px << " " << ncc_step_ground_px;
   return out.str();
 }
 
@@ -62,6 +66,17 @@ bool DaisyMvsOptions::Check(std::string* error) const {
   if (max_samples < 8)
     return fail(StrCat("max_samples = ", max_samples,
                        ". Violated constraint: max_samples >= 8"));
+  if (ncc_silhouette_margin_px < 0 || ncc_silhouette_margin_px > 8)
+    return fail(
+        StrCat("ncc_silhouette_margin_px = ", ncc_silhouette_margin_px,
+               ". Violated constraint: 0 <= ncc_silhouette_margin_px <= 8"));
+  if (ncc_window_radius < 0 || ncc_window_radius > 15)
+    return fail(StrCat("ncc_window_radius = ", ncc_window_radius,
+                       ". Violated constraint: 0 <= ncc_window_radius <= 15"));
+  if (!(ncc_step_ground_px > 0 && ncc_search_ground_px >= ncc_step_ground_px))
+    return fail(StrCat("ncc_search_ground_px = ", ncc_search_ground_px,
+                       ", ncc_step_ground_px = ", ncc_step_ground_px,
+                       ". Violated constraint: 0 < step <= search"));
   if (refinement_steps < 0 || refinement_steps > 64)
     return fail(StrCat("refinement_steps = ", refinement_steps,
                        ". Violated constraint: 0 <= refinement_steps <= 64"));

@@ -10,12 +10,16 @@ namespace ento3d {
 
 struct DaisyMvsOptions {
   DaisyOptions daisy;
-  // Scale DAISY's radius with the image: Tola's 15 px suits the rig's
-  // 2736 px frames, but on smaller frames the same pixel radius spans more
-  // of the specimen and blurs legs and edges. When on, daisy.radius becomes
-  // 15 * width / 2736, never below kMinAutoDaisyRadius; off keeps it.
+  // Scale DAISY's radius with the image. When on, daisy.radius (Tola's
+  // 15 px) becomes 15 * kAutoRadiusScale * width / 2736, never below
+  // kMinAutoDaisyRadius; off keeps it. A wide window spans more than a leg
+  // and its best match lies behind the surface: on the synthetic specimen
+  // (daisy_mvs_bench, true poses, stride 2) radius 4 beat 8 at 640 px
+  // (F at 2 ground px 0.845 against 0.793) and 5 beat 9 at 1600 px (0.795
+  // against 0.774; with background filling 5 and 7 tie at 0.829/0.828).
   bool auto_daisy_radius = true;
-  static constexpr int kMinAutoDaisyRadius = 8;
+  static constexpr double kAutoRadiusScale = 0.55;
+  static constexpr int kMinAutoDaisyRadius = 4;
   static constexpr int kReferenceWidthPx = 2736;
   // daisy with the radius chosen for views `width` pixels wide.
   DaisyOptions DaisyForWidth(int width) const;
@@ -26,6 +30,12 @@ struct DaisyMvsOptions {
   // sigma 8 lowered completeness at 2 ground px from 0.90 to 0.86 for no
   // accuracy gain.
   double shading_removal_sigma = 0.0;
+
+  // Before the descriptors, background pixels (outside the view's mask)
+  // take the value of their nearest specimen pixel, so that silhouettes,
+  // which move with a thin part's axis rather than its surface, leave no
+  // gradient to match.
+  bool fill_background = true;
 
   // Neighbour views matched against each reference view.
   int num_neighbours = 4;
@@ -47,6 +57,24 @@ struct DaisyMvsOptions {
   // descriptors is searched at 1/N-sample steps over +-1 sample (0 = only
   // the parabola).
   int refinement_steps = 8;
+
+  // Photometric refinement after the consistency test
+  // (photometric_refinement.h): each depth moves along its ray, within
+  // ncc_search_ground_px ground pixels, to the best mean normalised
+  // cross-correlation of a (2 r + 1)^2 window with the neighbours, searched
+  // at ncc_step_ground_px steps (r = ncc_window_radius; 0 = off).
+  // Window pixels within ncc_silhouette_margin_px of a mask's edge are left
+  // out (mixed with the background, and moving with the part's axis).
+  int ncc_window_radius = 2;
+  int ncc_silhouette_margin_px = 2;
+  double ncc_search_ground_px = 6.0;
+  double ncc_step_ground_px = 0.25;
+
+  // Compare only the descriptor histograms whose grid point lies inside the
+  // reference view's mask (Tola et al. mask the descriptor at occlusions):
+  // around a leg or antenna the background's histograms would otherwise
+  // decide the match. Pixels with fewer than 9 of the 25 inside use all.
+  bool mask_descriptor_histograms = true;
 
   // Score S = exp(-||d_i - d_j||^2 / sigma), descriptors of unit histograms.
   double score_sigma = 4.0;
