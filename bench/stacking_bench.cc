@@ -9,7 +9,9 @@
 //   stacking_bench [--folder DIR] [--render DIR] [--views 1x3] [--width 640]
 //                  [--height 480] [--slices 0] [--step MM] [--runs 3]
 //                  [--align rail|rail-ecc|ecc] [--no-enfuse]
-//                  [--no-speed] [--speed-only]
+//                  [--no-speed] [--speed-only] [--dump DIR]
+//   --dump DIR: write each view's fused image, the oracle's, and its mask
+//               errors (red: false specimen, blue: missed) there
 //   stacking_bench --stack-only SLICE_DIR  (internal: one view, for RSS)
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -25,15 +27,21 @@
 #include <vector>
 
 #include <omp.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "bench/bench_util.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/rig_config_io.h"
+#include "core/rig_model.h"
 #include "stacking/specimen_mask.h"
 #include "stacking/stack_folder.h"
 #include "stacking/stack_view.h"
 #include "stacking/synthetic_stack.h"
+#include "synth/focus_sweep.h"
 #include "synth/image_metrics.h"
 #include "synth/mask_metrics.h"
 #include "synth/specimen_folder.h"
@@ -59,6 +67,7 @@ struct Args {
   // "rail-ecc" (refined by chained ECC) or "ecc" (ECC from identity).
   std::string align = "rail";
   std::string stack_only;
+  fs::path dump;  // write the fused images and mask pictures here
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -96,6 +105,8 @@ Args ParseArgs(int argc, char** argv) {
       a.speed = false;
     else if (k == "--speed-only")
       a.quality = false;
+    else if (k == "--dump")
+      a.dump = next();
     else if (k == "--stack-only")
       a.stack_only = next();
     else
@@ -178,11 +189,143 @@ void Score(const cv::Mat& image, const cv::Mat& truth, const cv::Mat& mask,
   row->ssim_all.push_back(all.ssim);
 }
 
+// How far an image is displaced from the truth, inside the true mask: the
+// local shifts of tiles (phase correlation, sub-pixel), the similarity fitted
+// to them (a scale about the principal point is what a wrong rail geometry
+// or reference slice leaves) and the residual after it.
+struct Displacement {
+  std::vector<double> tile_shift_px;  // |shift| per textured tile
+  double scale = 1;                   // fitted: shift = (scale-1)(x-c) + t
+  cv::Point2d shift_px{0, 0};
+  double median_px = 0, max_px = 0;                    // |shift| over the tiles
+  double residual_median_px = 0, residual_max_px = 0;  // after the fit
+  int tiles = 0;
+};
+
+Displacement MeasureDisplacement(const cv::Mat& image, const cv::Mat& truth,
+                                 const cv::Mat& mask) {
+  constexpr int kTile = 64;
+  cv::Mat a, b;
+  cv::cvtColor(image, a, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(truth, b, cv::COLOR_BGR2GRAY);
+  a.convertTo(a, CV_64F);
+  b.convertTo(b, CV_64F);
+  cv::Mat window;
+  cv::createHanningWindow(window, cv::Size(kTile, kTile), CV_64F);
+  const cv::Point2d c(0.5 * (truth.cols - 1), 0.5 * (truth.rows - 1));
+  std::vector<cv::Point2d> at, shift;
+  for (int y = 0; y + kTile <= truth.rows; y += kTile / 2) {
+    for (int x = 0; x + kTile <= truth.cols; x += kTile / 2) {
+      const cv::Rect r(x, y, kTile, kTile);
+      if (cv::countNonZero(mask(r)) < kTile * kTile / 3) continue;
+      cv::Scalar mean, dev;
+      cv::meanStdDev(b(r), mean, dev);
+      if (dev[0] < 8) continue;  // too flat to register
+      double response = 0;
+      // phaseCorrelate(src1, src2) returns where src2 lies relative to src1.
+      const cv::Point2d d =
+          cv::phaseCorrelate(b(r).clone(), a(r).clone(), window, &response);
+      if (response < 0.1 || cv::norm(d) > 8) continue;
+      at.emplace_back(x + 0.5 * kTile - c.x, y + 0.5 * kTile - c.y);
+      shift.push_back(d);
+    }
+  }
+  Displacement out;
+  out.tiles = static_cast<int>(at.size());
+  if (at.size() < 3) return out;
+  // Least squares for (s-1, tx, ty): d = (s-1) p + t.
+  cv::Mat A(2 * at.size(), 3, CV_64F), rhs(2 * at.size(), 1, CV_64F);
+  for (size_t i = 0; i < at.size(); ++i) {
+    A.at<double>(2 * i, 0) = at[i].x;
+    A.at<double>(2 * i, 1) = 1;
+    A.at<double>(2 * i, 2) = 0;
+    A.at<double>(2 * i + 1, 0) = at[i].y;
+    A.at<double>(2 * i + 1, 1) = 0;
+    A.at<double>(2 * i + 1, 2) = 1;
+    rhs.at<double>(2 * i) = shift[i].x;
+    rhs.at<double>(2 * i + 1) = shift[i].y;
+  }
+  cv::Mat sol;
+  cv::solve(A, rhs, sol, cv::DECOMP_SVD);
+  out.scale = 1 + sol.at<double>(0);
+  out.shift_px = {sol.at<double>(1), sol.at<double>(2)};
+  std::vector<double> residual;
+  for (size_t i = 0; i < at.size(); ++i) {
+    out.tile_shift_px.push_back(cv::norm(shift[i]));
+    residual.push_back(
+        cv::norm(shift[i] - ((out.scale - 1) * at[i] + out.shift_px)));
+  }
+  out.median_px = Median(out.tile_shift_px);
+  out.max_px =
+      *std::max_element(out.tile_shift_px.begin(), out.tile_shift_px.end());
+  out.residual_median_px = Median(residual);
+  out.residual_max_px = *std::max_element(residual.begin(), residual.end());
+  return out;
+}
+
+void PrintDisplacement(const std::string& method,
+                       const std::vector<Displacement>& views) {
+  std::vector<double> med, mx, scale, tx, ty, rmed, rmax;
+  int tiles = 0;
+  for (const Displacement& d : views) {
+    if (d.tiles < 3) continue;
+    tiles += d.tiles;
+    med.push_back(d.median_px);
+    mx.push_back(d.max_px);
+    scale.push_back((d.scale - 1) * 1e3);
+    tx.push_back(d.shift_px.x);
+    ty.push_back(d.shift_px.y);
+    rmed.push_back(d.residual_median_px);
+    rmax.push_back(d.residual_max_px);
+  }
+  if (med.empty()) return;
+  std::printf("%-26s %6d %8.3f %8.3f %+9.3f %+7.3f %+7.3f %8.3f %8.3f\n",
+              method.c_str(), tiles, Median(med),
+              *std::max_element(mx.begin(), mx.end()), Median(scale),
+              Median(tx), Median(ty), Median(rmed),
+              *std::max_element(rmax.begin(), rmax.end()));
+}
+
+// The ceiling of this render: the best slice per pixel from the true depth
+// (synth/focus_sweep.h), with the true slice poses, gain-free.
+cv::Mat OracleFusion(const fs::path& folder, const std::string& name,
+                     const std::vector<fs::path>& files) {
+  const RigModel rig(LoadRigConfig(folder / "truth" / "rig_true.yaml"));
+  const auto view =
+      std::find_if(rig.views().begin(), rig.views().end(),
+                   [&](const RigView& v) { return v.name == name; });
+  if (view == rig.views().end()) return {};
+  const nlohmann::json acquisition =
+      nlohmann::json::parse(ReadFileToString(folder / "acquisition.json"));
+  const int reference = acquisition.value("reference_slice", 0);
+  std::vector<cv::Mat> slices;
+  std::vector<Rigid3> poses;
+  for (size_t s = 0; s < files.size(); ++s) {
+    slices.push_back(ReadImage(files[s]));
+    poses.push_back(rig.CamFromWorld(*view, static_cast<double>(s)));
+  }
+  return OracleFocusFusion(
+      slices, poses, poses[reference],
+      ReadFloatMap(folder / "truth" / "depth" / (name + ".pfm")),
+      rig.MakeCamera(), acquisition.value("focus_distance_mm", 0.0));
+}
+
+// The image darkened, with false specimen pixels red and missed ones blue.
+cv::Mat MaskErrors(const cv::Mat& image, const cv::Mat& predicted,
+                   const cv::Mat& truth) {
+  cv::Mat out = image * 0.5;
+  out.setTo(cv::Scalar(0, 0, 255), (predicted > 0) & (truth == 0));
+  out.setTo(cv::Scalar(255, 0, 0), (predicted == 0) & (truth > 0));
+  return out;
+}
+
 void QualityTable(const fs::path& folder, const Args& args) {
   const std::vector<std::string> names = ViewNames(folder);
   Row ours{"ento3d stack", {}, {}, {}, {}, {}};
   Row reuse{"ento3d stack (reuse T)", {}, {}, {}, {}, {}};
   Row enfuse{"align_image_stack+enfuse", {}, {}, {}, {}, {}};
+  Row oracle{"oracle (true depth, poses)", {}, {}, {}, {}, {}};
+  std::vector<Displacement> ours_shift, oracle_shift, enfuse_shift;
   MaskCounts mask_counts, truth_mask_counts;
   std::vector<std::vector<SliceFromRef>> transforms;
   std::printf("\nper view (PSNR dB inside the true mask: ours / enfuse)\n");
@@ -215,6 +358,21 @@ void QualityTable(const fs::path& folder, const Args& args) {
     ours.seconds.push_back(Median(times));
     ours.input_mp = mp;
     const double ours_in = ours.psnr_in.back();
+    ours_shift.push_back(MeasureDisplacement(result.fusion.image, truth, mask));
+
+    const Clock::time_point oracle_start = Clock::now();
+    const cv::Mat best = OracleFusion(folder, name, files);
+    if (!best.empty()) {
+      oracle.seconds.push_back(SecondsSince(oracle_start));
+      oracle.input_mp = mp;
+      Score(best, truth, mask, &oracle);
+      oracle_shift.push_back(MeasureDisplacement(best, truth, mask));
+    }
+    if (!args.dump.empty()) {
+      fs::create_directories(args.dump);
+      WriteImage(args.dump / (name + "_ours.png"), result.fusion.image);
+      if (!best.empty()) WriteImage(args.dump / (name + "_oracle.png"), best);
+    }
 
     MaskOptions mask_options;
     const MaskResult m =
@@ -227,6 +385,12 @@ void QualityTable(const fs::path& folder, const Args& args) {
         ComputeSpecimenMask(truth, cv::Mat(), cv::Mat(), mask_options);
     truth_mask_counts.Add(
         CountMask(mt.mask, mask, labels, MaskMetricsOptions()));
+    if (!args.dump.empty()) {
+      WriteImage(args.dump / (name + "_mask_errors.png"),
+                 MaskErrors(result.fusion.image, m.mask, mask));
+      WriteImage(args.dump / (name + "_truth_mask_errors.png"),
+                 MaskErrors(truth, mt.mask, mask));
+    }
 
     double enfuse_in = 0;
     if (args.enfuse) {
@@ -238,9 +402,11 @@ void QualityTable(const fs::path& folder, const Args& args) {
         enfuse.seconds.push_back(seconds);
         enfuse.input_mp = mp;
         enfuse_in = enfuse.psnr_in.back();
+        enfuse_shift.push_back(MeasureDisplacement(fused, truth, mask));
       }
     }
-    std::printf("  %-8s %6.2f / %6.2f\n", name.c_str(), ours_in, enfuse_in);
+    std::printf("  %-8s %6.2f / %6.2f (oracle %6.2f)\n", name.c_str(), ours_in,
+                enfuse_in, oracle.psnr_in.empty() ? 0 : oracle.psnr_in.back());
   }
   // Transforms estimated once (median over the views) and reused.
   if (!transforms.empty()) {
@@ -265,7 +431,17 @@ void QualityTable(const fs::path& folder, const Args& args) {
   PrintRow(ours);
   if (!reuse.seconds.empty()) PrintRow(reuse);
   if (!enfuse.seconds.empty()) PrintRow(enfuse);
+  if (!oracle.seconds.empty()) PrintRow(oracle);
   std::printf("targets: PSNR_in >= 38 dB and >= enfuse + 1 dB\n");
+  std::printf(
+      "\n%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n"
+      "%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n",
+      "displacement from truth", "tiles", "med_px", "max_px", "scale-1",
+      "tx_px", "ty_px", "res_med", "res_max", "(64 px tiles, phase corr.)", "",
+      "", "", "(1e-3)", "", "", "", "");
+  PrintDisplacement("ento3d stack", ours_shift);
+  PrintDisplacement("align_image_stack+enfuse", enfuse_shift);
+  PrintDisplacement("oracle (true depth, poses)", oracle_shift);
   for (int which = 0; which < 2; ++which) {
     const MaskScores s = ScoreMask(which ? truth_mask_counts : mask_counts);
     std::printf(
