@@ -13,6 +13,8 @@ namespace {
 // outside the image.
 bool SampleBilinear(const cv::Mat& gray, double px, double py, float* value) {
   const double ux = px - 0.5, uy = py - 0.5;
+  // Far outside (or NaN): no cast of an out-of-range double to int.
+  if (!(ux >= 0 && uy >= 0 && ux < gray.cols && uy < gray.rows)) return false;
   const int x0 = static_cast<int>(std::floor(ux)),
             y0 = static_cast<int>(std::floor(uy));
   if (x0 < 0 || y0 < 0 || x0 + 1 >= gray.cols || y0 + 1 >= gray.rows)
@@ -51,6 +53,7 @@ double MaskedNcc(const std::vector<float>& a, const std::vector<float>& b,
 
 bool InMask(const cv::Mat& mask, double px, double py) {
   if (mask.empty()) return true;
+  if (!(px >= 0 && py >= 0 && px < mask.cols && py < mask.rows)) return false;
   const int x = static_cast<int>(std::floor(px)),
             y = static_cast<int>(std::floor(py));
   return x >= 0 && y >= 0 && x < mask.cols && y < mask.rows &&
