@@ -122,15 +122,13 @@ bool InterpolatedDistance(const uint8_t* d_ref, const DenseDaisy& nbr,
   return true;
 }
 
-// Vertex of the parabola through three equally spaced values, in units of
-// their spacing from the middle one, within [-0.5, 0.5]; 0 when flat.
+}  // namespace
+
 double ParabolaOffset(double before, double middle, double after) {
   const double curvature = before - 2 * middle + after;
   if (!(curvature > 0)) return 0.0;
   return std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5);
 }
-
-}  // namespace
 
 PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
                     const cv::Mat& ref_mask, const MvsView& neighbour,

@@ -43,4 +43,8 @@ bool RayDepthRange(const Eigen::Vector3d& centre,
                    const BoundingSphere& sphere, double* near_depth,
                    double* far_depth);
 
+// Vertex of the parabola through three equally spaced values, in units of
+// their spacing from the middle one, within [-0.5, 0.5]; 0 when flat.
+double ParabolaOffset(double before, double middle, double after);
+
 }  // namespace ento3d

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "daisy_mvs/epipolar_matcher.h"
+
 namespace ento3d {
 namespace {
 
@@ -201,12 +203,8 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
         ++at_bound;
         continue;
       }
-      const double before = cost[best - 1], middle = cost[best],
-                   after = cost[best + 1];
-      const double curvature = before - 2 * middle + after;
-      double offset = 0;
-      if (curvature > 0)
-        offset = std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5);
+      const double offset =
+          ParabolaOffset(cost[best - 1], cost[best], cost[best + 1]);
       depth.at<float>(r, c) =
           static_cast<float>(d0 + (best - half_steps + offset) * step);
       ++refined;
