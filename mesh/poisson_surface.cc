@@ -3,6 +3,7 @@
 // is meshed by CGAL's Surface_mesher.
 #include <CGAL/Implicit_surface_3.h>
 #include <CGAL/Poisson_reconstruction_function.h>
+#include <CGAL/Random.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/Surface_mesher/Surface_mesher.h>
 #include <CGAL/make_surface_mesh.h>
@@ -69,6 +70,9 @@ TriangleMesh PoissonSurface(const PointCloud& cloud,
   CGAL::Surface_mesh_default_criteria_3<MesherTriangulation> criteria(
       options.poisson_angle_deg, options.poisson_radius * spacing,
       options.poisson_distance * spacing);
+  // The mesher seeds its initial points from CGAL's default generator, which
+  // is seeded from the clock: fix it so the same cloud gives the same mesh.
+  CGAL::get_default_random() = CGAL::Random(0);
   CGAL::make_surface_mesh(complex, surface, criteria,
                           CGAL::Manifold_with_boundary_tag());
   Require(triangulation.number_of_vertices() > 0, "Poisson reconstruction of ",

@@ -35,6 +35,18 @@ TEST(Surface, PoissonSphereMatchesAreaAndVolume) {
   EXPECT_LT(worst, 0.01 * r) << summary.Report();
 }
 
+TEST(Surface, PoissonGivesTheSameMeshTwice) {
+  // CGAL's mesher draws its initial points at random; a rerun of a specimen
+  // must not change its measurements.
+  const PointCloud cloud = testing::SampleEllipsoid(4000, {1.0, 0.6, 0.4});
+  const TriangleMesh first = ReconstructSurface(cloud, Poisson(), nullptr);
+  const TriangleMesh second = ReconstructSurface(cloud, Poisson(), nullptr);
+  ASSERT_EQ(first.vertices.size(), second.vertices.size());
+  ASSERT_EQ(first.faces.size(), second.faces.size());
+  for (size_t i = 0; i < first.vertices.size(); ++i)
+    ASSERT_EQ(first.vertices[i], second.vertices[i]) << "vertex " << i;
+}
+
 TEST(Surface, PoissonTorusKeepsItsHole) {
   const double big = 2.0, small = 0.6;
   const PointCloud cloud = testing::SampleTorus(25000, big, small);
