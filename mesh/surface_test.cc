@@ -37,14 +37,18 @@ TEST(Surface, PoissonSphereMatchesAreaAndVolume) {
 
 TEST(Surface, PoissonGivesTheSameMeshTwice) {
   // CGAL's mesher draws its initial points at random; a rerun of a specimen
-  // must not change its measurements.
+  // must not change its mesh or its measurements.
   const PointCloud cloud = testing::SampleEllipsoid(4000, {1.0, 0.6, 0.4});
   const TriangleMesh first = ReconstructSurface(cloud, Poisson(), nullptr);
   const TriangleMesh second = ReconstructSurface(cloud, Poisson(), nullptr);
   ASSERT_EQ(first.vertices.size(), second.vertices.size());
   ASSERT_EQ(first.faces.size(), second.faces.size());
+  // The same mesh up to the solver's rounding (its sums may run in another
+  // order under load), which moves a vertex within the mesher's bisection
+  // tolerance (spacing / 4000, 6e-6 here): at most 1e-4 of the radius.
   for (size_t i = 0; i < first.vertices.size(); ++i)
-    ASSERT_EQ(first.vertices[i], second.vertices[i]) << "vertex " << i;
+    ASSERT_LT((first.vertices[i] - second.vertices[i]).norm(), 1e-4f)
+        << "vertex " << i;
 }
 
 TEST(Surface, PoissonTorusKeepsItsHole) {
