@@ -44,7 +44,7 @@ void BM_DenseDaisy(benchmark::State& state) {
     const DenseDaisy dense =
         ComputeDenseDaisy(gray, mask, cv::Rect(0, 0, width, height), options);
     bytes = dense.MemoryBytes();
-    benchmark::DoNotOptimize(dense.data.data());
+    benchmark::DoNotOptimize(dense.data.get());
   }
   const double megapixels = width * static_cast<double>(height) / 1e6;
   state.counters["MP_per_s"] = benchmark::Counter(

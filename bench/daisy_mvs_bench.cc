@@ -9,6 +9,8 @@
 //   daisy_mvs_bench /tmp/s1600 [--stride N] [--runs R] [--radius PX]
 //   [--no-strict] [--ncc-radius PX] [--ncc-search PX] [--ncc-margin PX]
 //   [--no-fill] [--no-hmask] [--shading-sigma S] [--refine-steps N]
+//   [--carve VIEWS] [--carve-misses K] [--consistency-px PX]
+//   [--min-consistent PAIRS] [--ratio R]
 //   [--truth-check]
 // Also per-view depth errors per part against truth/depth (signed: a bias
 // shows there first). --truth-check adds two checks of the render itself:
@@ -308,6 +310,16 @@ int main(int argc, char** argv) {
       options.ncc_search_ground_px = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--refine-steps") && i + 1 < argc)
       options.refinement_steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--consistency-px") && i + 1 < argc)
+      options.consistency_ground_px = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--min-consistent") && i + 1 < argc)
+      options.min_consistent_pairs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ratio") && i + 1 < argc)
+      options.ratio_threshold = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--carve") && i + 1 < argc)
+      options.search_carving_views = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--carve-misses") && i + 1 < argc)
+      options.search_carving_misses = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-strict"))
       strict = false;
     else if (!std::strcmp(argv[i], "--truth-check"))

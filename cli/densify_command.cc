@@ -201,6 +201,13 @@ void AddDensifyCommand(CLI::App& app) {
   cmd->add_option("--ncc-margin-px", m.ncc_silhouette_margin_px,
                   "Pixels at the mask's edge left out of refinement windows")
       ->capture_default_str();
+  cmd->add_option("--carve-views", m.search_carving_views,
+                  "Views about 90 degrees away whose masks bound the depth "
+                  "search (the visual hull; 0 = the whole sphere)")
+      ->capture_default_str();
+  cmd->add_option("--carve-misses", m.search_carving_misses,
+                  "Of those, masks a searched point may fall outside")
+      ->capture_default_str();
   cmd->add_flag("!--no-histogram-mask", m.mask_descriptor_histograms,
                 "Compare all descriptor histograms, also those on the "
                 "background around thin parts");

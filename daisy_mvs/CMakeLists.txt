@@ -18,9 +18,11 @@ add_library(ento3d_daisy_mvs
 target_link_libraries(ento3d_daisy_mvs
   PUBLIC ento3d_core opencv_imgproc
   PRIVATE OpenMP::OpenMP_CXX)
-# The descriptor distance loops are the hot path: let the compiler vectorise.
+# The matcher and the descriptors are the hot path (the distance loops are
+# vectorised by hand, descriptor_distance.h).
 target_compile_options(ento3d_daisy_mvs PRIVATE $<$<CONFIG:Release>:-O3>)
 
 ento3d_add_test(daisy_mvs daisy_descriptor SOURCES daisy_descriptor_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs descriptor_distance SOURCES descriptor_distance_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)

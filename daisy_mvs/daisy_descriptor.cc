@@ -48,9 +48,19 @@ DenseDaisy ComputeDenseDaisy(const cv::Mat& gray, const cv::Mat& mask,
   DenseDaisy dense;
   dense.roi = roi & cv::Rect(0, 0, gray.cols, gray.rows);
   dense.descriptor_size = options.DescriptorSize();
-  dense.data.assign(
-      static_cast<size_t>(dense.roi.area()) * dense.descriptor_size, 0);
-  dense.valid = cv::Mat::zeros(dense.roi.size(), CV_8UC1);
+  dense.index = cv::Mat(dense.roi.size(), CV_32SC1, cv::Scalar(-1));
+  for (int y = 0; y < dense.roi.height; ++y) {
+    const uint8_t* mask_row =
+        mask.empty() ? nullptr : mask.ptr<uint8_t>(y + dense.roi.y);
+    int32_t* slot = dense.index.ptr<int32_t>(y);
+    for (int x = 0; x < dense.roi.width; ++x) {
+      if (mask_row == nullptr || mask_row[x + dense.roi.x] != 0)
+        slot[x] = static_cast<int32_t>(dense.count++);
+    }
+  }
+  Require(dense.count < static_cast<size_t>(INT32_MAX),
+          "ComputeDenseDaisy: too many pixels (", dense.count, ")");
+  dense.data.reset(new uint8_t[dense.count * dense.descriptor_size]);
   if (dense.roi.empty()) return dense;
 
   const std::vector<DaisyGridPoint> grid = DaisyGrid(options);
@@ -76,14 +86,15 @@ DenseDaisy ComputeDenseDaisy(const cv::Mat& gray, const cv::Mat& mask,
       for (int x = target.x; x < target.br().x; ++x) {
         if (mask_row != nullptr && mask_row[x] == 0) continue;
         ComputeDaisyDescriptor(layers, grid, options, x, y, descriptor.data());
-        uint8_t* out = dense.data.data() +
-                       (static_cast<size_t>(y - dense.roi.y) * dense.roi.width +
-                        (x - dense.roi.x)) *
-                           dense.descriptor_size;
-        for (int i = 0; i < dense.descriptor_size; ++i) {
-          out[i] = static_cast<uint8_t>(std::lround(255.0f * descriptor[i]));
-        }
-        dense.valid.at<uint8_t>(y - dense.roi.y, x - dense.roi.x) = 1;
+        uint8_t* out =
+            dense.data.get() + static_cast<size_t>(dense.index.at<int32_t>(
+                                   y - dense.roi.y, x - dense.roi.x)) *
+                                   dense.descriptor_size;
+        // Values are in [0, 1]: adding 0.5 and truncating rounds them as
+        // lround does (but for float rounding a hair below a half), and
+        // several times faster.
+        for (int i = 0; i < dense.descriptor_size; ++i)
+          out[i] = static_cast<uint8_t>(255.0f * descriptor[i] + 0.5f);
       }
     }
   }

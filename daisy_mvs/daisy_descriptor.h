@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -35,22 +36,35 @@ void ComputeDaisyDescriptor(const DaisyLayers& layers,
 
 // Dense descriptors over a rectangle of an image, quantised to 8 bits per
 // value (round(255 * v); every value of a normalised histogram is in [0, 1]).
+// Only the computed pixels (the mask's) are stored: a specimen with spread
+// legs fills a fraction of its bounding box, and 200 bytes per pixel of the
+// box would be gigabytes to allocate and page in at 2736x1824.
 struct DenseDaisy {
   cv::Rect roi;  // the pixels covered, image coordinates
   int descriptor_size = 0;
-  std::vector<uint8_t> data;  // roi.area() * descriptor_size, row-major
-  cv::Mat valid;              // CV_8UC1, roi-sized: 1 where computed
+  size_t count = 0;  // pixels with a descriptor
+  // count * descriptor_size values, pixel by pixel in row-major order (not
+  // value-initialised: every slot is written by ComputeDenseDaisy).
+  std::unique_ptr<uint8_t[]> data;
+  cv::Mat index;  // CV_32SC1, roi-sized: the pixel's slot in data, or -1
 
   bool Contains(int x, int y) const {
     return roi.contains(cv::Point(x, y)) &&
-           valid.at<uint8_t>(y - roi.y, x - roi.x) != 0;
+           index.at<int32_t>(y - roi.y, x - roi.x) >= 0;
   }
+  // The descriptor of a pixel that Contains.
   const uint8_t* At(int x, int y) const {
-    return data.data() +
-           (static_cast<size_t>(y - roi.y) * roi.width + (x - roi.x)) *
-               descriptor_size;
+    return AtLocal(x - roi.x, y - roi.y);
   }
-  size_t MemoryBytes() const { return data.size() + valid.total(); }
+  // The descriptor at roi-relative (lx, ly) inside roi, or null.
+  const uint8_t* AtLocal(int lx, int ly) const {
+    const int32_t slot = index.at<int32_t>(ly, lx);
+    return slot < 0 ? nullptr
+                    : data.get() + static_cast<size_t>(slot) * descriptor_size;
+  }
+  size_t MemoryBytes() const {
+    return count * descriptor_size + index.total() * sizeof(int32_t);
+  }
 };
 
 // Computes the descriptors of every pixel of `roi` where `mask` (CV_8UC1,
@@ -58,34 +72,5 @@ struct DenseDaisy {
 // one tile's layers per thread), in parallel over tiles.
 DenseDaisy ComputeDenseDaisy(const cv::Mat& gray, const cv::Mat& mask,
                              const cv::Rect& roi, const DaisyOptions& options);
-
-// Squared Euclidean distance between two quantised descriptors, in units of
-// (1/255)^2.
-inline int DaisyDistanceSquared(const uint8_t* a, const uint8_t* b, int size) {
-  int sum = 0;
-  for (int i = 0; i < size; ++i) {
-    const int d = static_cast<int>(a[i]) - static_cast<int>(b[i]);
-    sum += d * d;
-  }
-  return sum;
-}
-
-// The same over the histograms whose bit is set in `histograms` (bit h =
-// histogram h of `orientations` values), scaled by all / used so that it
-// compares with full distances (for the ratio test and score sigma).
-inline int MaskedDaisyDistanceSquared(const uint8_t* a, const uint8_t* b,
-                                      int num_histograms, int orientations,
-                                      uint64_t histograms, int used) {
-  int sum = 0;
-  for (int h = 0; h < num_histograms; ++h) {
-    if (((histograms >> h) & 1) == 0) continue;
-    const int begin = h * orientations;
-    for (int i = begin; i < begin + orientations; ++i) {
-      const int d = static_cast<int>(a[i]) - static_cast<int>(b[i]);
-      sum += d * d;
-    }
-  }
-  return sum * num_histograms / used;
-}
 
 }  // namespace ento3d

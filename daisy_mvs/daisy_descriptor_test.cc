@@ -1,5 +1,6 @@
 #include "daisy_mvs/daisy_descriptor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 
 #include "core/error.h"
 #include "daisy_mvs/daisy_reference.h"
+#include "daisy_mvs/descriptor_distance.h"
 
 namespace ento3d {
 namespace {
@@ -134,8 +136,10 @@ TEST(DenseDaisy, TilingDoesNotChangeDescriptors) {
   const cv::Rect roi(0, 0, 150, 110);
   const DenseDaisy a = ComputeDenseDaisy(gray, cv::Mat(), roi, small_tiles);
   const DenseDaisy b = ComputeDenseDaisy(gray, cv::Mat(), roi, one_tile);
-  EXPECT_EQ(a.data, b.data);
-  EXPECT_EQ(cv::countNonZero(a.valid), 150 * 110);
+  ASSERT_EQ(a.count, b.count);
+  EXPECT_TRUE(std::equal(
+      a.data.get(), a.data.get() + a.count * a.descriptor_size, b.data.get()));
+  EXPECT_EQ(cv::countNonZero(a.index >= 0), 150 * 110);
 }
 
 TEST(DenseDaisy, QuantisationIsWithinHalfAStep) {
@@ -156,7 +160,9 @@ TEST(DenseDaisy, OnlyMaskedPixelsAreComputed) {
   cv::circle(mask, cv::Point(50, 50), 20, cv::Scalar(255), -1);
   const DenseDaisy dense =
       ComputeDenseDaisy(gray, mask, cv::Rect(0, 0, 100, 100), DaisyOptions{});
-  EXPECT_EQ(cv::countNonZero(dense.valid), cv::countNonZero(mask));
+  EXPECT_EQ(cv::countNonZero(dense.index >= 0), cv::countNonZero(mask));
+  // Only the disc's descriptors are stored, not the whole box's.
+  EXPECT_EQ(dense.count, static_cast<size_t>(cv::countNonZero(mask)));
   EXPECT_TRUE(dense.Contains(50, 50));
   EXPECT_FALSE(dense.Contains(5, 5));
   EXPECT_FALSE(dense.Contains(500, 5));
@@ -181,17 +187,6 @@ TEST(DenseDaisy, DescriptorsFollowTheTexture) {
                                          options.DescriptorSize());
   EXPECT_EQ(same, 0);
   EXPECT_GT(other, 20000);  // squared distance > 0.3 of a maximum of 50
-}
-
-// Masked distances by hand: all histograms = the plain distance; one of two
-// histograms = its own sum, doubled (scaled by all / used).
-TEST(DaisyDescriptor, MaskedDistanceLeavesOutHistogramsAndRescales) {
-  const uint8_t a[4] = {10, 20, 30, 40};
-  const uint8_t b[4] = {13, 16, 30, 50};  // squares: 9 16 | 0 100
-  EXPECT_EQ(DaisyDistanceSquared(a, b, 4), 125);
-  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b11, 2), 125);
-  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b01, 1), 50);
-  EXPECT_EQ(MaskedDaisyDistanceSquared(a, b, 2, 2, 0b10, 1), 200);
 }
 
 }  // namespace

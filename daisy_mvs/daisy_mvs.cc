@@ -220,8 +220,9 @@ std::string DaisyMvsSummary::Report() const {
       << "  pair depths: " << accepted_pair_depths << " of " << matched_pixels
       << " pixels unambiguous; " << consistent_depths << " consistent ("
       << photometrically_refined << " refined by NCC); "
-      << descriptor_comparisons << " descriptor comparisons; "
-      << removed_by_cross_view << " removed by cross-view consistency\n"
+      << descriptor_comparisons << " descriptor comparisons (" << carved_samples
+      << " samples outside the hull skipped); " << removed_by_cross_view
+      << " removed by cross-view consistency\n"
       << "  DAISY radius: " << daisy_radius << " px; " << matched_views
       << " views matched, " << reused_views << " stored maps reused"
       << (partial ? " (part of the views: not fused)" : "") << "\n"
@@ -275,6 +276,12 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
           StrCat("view ", views[i].name, ": empty mask, skipped"));
     }
   }
+  std::vector<cv::Mat> hull_masks(views.size());
+  if (options.search_carving_views > 0) {
+    for (size_t i = 0; i < views.size(); ++i) {
+      if (!views[i].mask.empty()) hull_masks[i] = HullMask(masks[i]);
+    }
+  }
   DaisyMvsOptions resolved = options;
   resolved.daisy = options.DaisyForWidth(views.front().gray.cols);
   summary.daisy_radius = resolved.daisy.radius;
@@ -304,9 +311,21 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       continue;
     }
     view_neighbours[i] = neighbours;
+    // The views whose masks bound the search, about 90 degrees away (a view
+    // without a mask bounds nothing).
+    std::vector<int> carve_views;
+    if (options.search_carving_views > 0) {
+      for (int j :
+           SelectNeighbours(views, i, summary.sphere,
+                            options.search_carving_views, 60.0, 120.0, 90.0)) {
+        if (usable[j] && !views[j].mask.empty()) carve_views.push_back(j);
+      }
+    }
     std::string key;
     if (run.store != nullptr) {
-      key = ViewDepthKey(views, i, neighbours, resolved, summary.sphere);
+      std::vector<int> involved = neighbours;
+      involved.insert(involved.end(), carve_views.begin(), carve_views.end());
+      key = ViewDepthKey(views, i, involved, resolved, summary.sphere);
       std::optional<ViewDepth> stored;
       if (!run.fresh) stored = run.store->Load(views[i].name, key);
       if (stored.has_value()) {
@@ -318,6 +337,9 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       }
     }
     ++summary.matched_views;
+    SearchCarving carving;
+    carving.allowed_misses = options.search_carving_misses;
+    for (int j : carve_views) carving.Add(views[j], hull_masks[j]);
     std::vector<int> keep = neighbours;
     keep.push_back(i);
     const DenseDaisy& ref_desc = cache.Get(i, keep);
@@ -328,12 +350,14 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       const auto t = std::chrono::steady_clock::now();
       PairMatchStats stats;
       pairs.push_back(MatchPair(views[i], ref_desc, masks[i], views[j],
-                                nbr_desc, summary.sphere, resolved, &stats));
+                                nbr_desc, summary.sphere, carving, resolved,
+                                &stats));
       summary.seconds_matching += Seconds(t);
       summary.matched_pixels += stats.pixels;
       view_pixels += stats.pixels_in_range;
       summary.accepted_pair_depths += stats.accepted;
       summary.descriptor_comparisons += stats.samples;
+      summary.carved_samples += stats.carved;
     }
     if (view_pixels == 0) {
       summary.warnings.push_back(

@@ -26,6 +26,7 @@ struct DaisyMvsSummary {
   long matched_pixels = 0;            // reference pixels tried, all pairs
   long accepted_pair_depths = 0;      // passed the ratio test
   long descriptor_comparisons = 0;
+  long carved_samples = 0;           // outside the hull (search_carving_views)
   long consistent_depths = 0;        // passed the consistency test
   long photometrically_refined = 0;  // then moved by NCC refinement
   long removed_by_cross_view = 0;    // then failed the cross-view test

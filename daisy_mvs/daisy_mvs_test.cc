@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "core/image_io.h"
@@ -121,6 +122,91 @@ TEST(DaisyMvs, NeighboursCoverPanAndTilt) {
   EXPECT_NE(std::find(n.begin(), n.end(), 0), n.end());
   EXPECT_NE(std::find(n.begin(), n.end(), 2), n.end());
   EXPECT_NE(std::find(n.begin(), n.end(), 21), n.end());
+}
+
+// The hull bound on the search: a point between view A and the sphere is
+// inside A's mask but, 13 mm off the centre, outside the silhouette of B at
+// 90 degrees; an inner point is inside both; off B's image says nothing.
+TEST(DaisyMvs, SearchCarvingKeepsTheInsideAndCutsTheRest) {
+  const SphereScene scene = MakeScene(8);
+  const MvsView& a = scene.views[0];
+  const MvsView& b = scene.views[2];  // pan 90 degrees, the same tilt
+  const Eigen::Vector3d towards_a = a.Centre().normalized();
+  SearchCarving both;
+  both.Add(a, a.mask);
+  both.Add(b, b.mask);
+  both.allowed_misses = 0;
+  EXPECT_TRUE(both.Inside(9.0 * towards_a));
+  EXPECT_FALSE(both.Inside(13.0 * towards_a));
+  both.allowed_misses = 1;
+  EXPECT_TRUE(both.Inside(13.0 * towards_a));
+  SearchCarving only_b;
+  only_b.Add(b, b.mask);
+  only_b.allowed_misses = 0;
+  EXPECT_FALSE(only_b.Inside(13.0 * towards_a));
+  const Eigen::Vector3d b_right =
+      b.cam_from_world.rotation.conjugate() * Eigen::Vector3d::UnitX();
+  EXPECT_TRUE(only_b.Inside(13.0 * towards_a + 500.0 * b_right));
+}
+
+// The pooled hull mask keeps a single pixel (as its coarse pixel) and
+// carving on it agrees with the full mask's inside.
+TEST(DaisyMvs, HullMaskPoolsWithoutLosingThinParts) {
+  cv::Mat mask = cv::Mat::zeros(900, 1400, CV_8U);
+  mask.at<uint8_t>(451, 1001) = 255;
+  const cv::Mat pooled = HullMask(mask);
+  EXPECT_EQ(pooled.cols, 700);
+  EXPECT_EQ(pooled.rows, 450);
+  EXPECT_EQ(cv::countNonZero(pooled), 1);
+  EXPECT_NE(pooled.at<uint8_t>(225, 500), 0);
+  const cv::Mat small = cv::Mat::ones(480, 640, CV_8U);
+  EXPECT_EQ(HullMask(small).data, small.data);  // narrow enough: as it is
+
+  const SphereScene scene = MakeScene(8);
+  const MvsView& a = scene.views[0];
+  const MvsView& b = scene.views[2];
+  cv::Mat coarse;
+  cv::resize(b.mask, coarse, cv::Size(b.mask.cols / 2, b.mask.rows / 2), 0, 0,
+             cv::INTER_AREA);
+  coarse = coarse > 0;
+  SearchCarving carving;
+  carving.Add(b, coarse);
+  carving.allowed_misses = 0;
+  const Eigen::Vector3d towards_a = a.Centre().normalized();
+  EXPECT_TRUE(carving.Inside(9.0 * towards_a));
+  EXPECT_FALSE(carving.Inside(13.0 * towards_a));
+  SearchCarving::Ray ray;
+  carving.Prepare(a.Centre(), -a.Centre() / a.Centre().norm(), &ray);
+  const double distance = a.Centre().norm();
+  EXPECT_TRUE(carving.Inside(ray, distance - 9.0));
+  EXPECT_FALSE(carving.Inside(ray, distance - 13.0));
+}
+
+// Carving the search keeps the sphere's depths (every true depth is inside
+// every mask) and compares fewer samples.
+TEST(DaisyMvs, SearchCarvingKeepsTheDepthsAndSkipsSamples) {
+  const SphereScene scene = MakeScene(20);
+  DaisyMvsOptions options;
+  options.stride = 6;
+  options.bounding_sphere_radius = 14;
+  options.search_carving_views = 3;
+  const DaisyMvsResult result = RunDaisyMvs(scene.views, options);
+  EXPECT_GT(result.summary.carved_samples,
+            result.summary.descriptor_comparisons / 4)
+      << result.summary.Report();
+  std::vector<double> errors;
+  for (size_t v = 0; v < scene.views.size(); ++v) {
+    const cv::Mat& depth = result.depths[v].depth;
+    for (int r = 0; r < depth.rows; ++r)
+      for (int c = 0; c < depth.cols; ++c) {
+        const float d = depth.at<float>(r, c);
+        const float truth = scene.true_depths[v].at<float>(r * 6, c * 6);
+        if (d > 0) errors.push_back(std::abs(d - truth) / (truth / 1000.0));
+      }
+  }
+  ASSERT_GT(errors.size(), 500u) << result.summary.Report();
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 1.0) << result.summary.Report();
 }
 
 TEST(DaisyMvs, RecoversSphereDepth) {

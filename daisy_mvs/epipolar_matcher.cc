@@ -1,7 +1,12 @@
 #include "daisy_mvs/epipolar_matcher.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "daisy_mvs/descriptor_distance.h"
 
 namespace ento3d {
 
@@ -19,6 +24,95 @@ bool RayDepthRange(const Eigen::Vector3d& centre,
   *near_depth = std::max((-b - root) / (2 * a), 1e-9);
   *far_depth = (-b + root) / (2 * a);
   return *far_depth > *near_depth;
+}
+
+namespace {
+
+// Counts a miss when `px` lies on the image but off the mask.
+bool OffTheMask(const cv::Mat& mask, double x, double y) {
+  if (!(x >= 0 && y >= 0 && x < mask.cols && y < mask.rows)) return false;
+  return mask.at<uint8_t>(static_cast<int>(y), static_cast<int>(x)) == 0;
+}
+
+// A point in front of the view that projects onto its image, off the mask.
+bool OffInView(const SearchCarving::View& v, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d p = v.view->cam_from_world * point;
+  if (!(p.z() > 0)) return false;
+  const Eigen::Vector2d px = v.view->camera.ImgFromCam(p.head<2>() / p.z());
+  return OffTheMask(*v.mask, px.x() * v.scale_x, px.y() * v.scale_y);
+}
+
+bool IsLinear(const Camera& camera) {
+  for (double extra : camera.ExtraParams())
+    if (extra != 0.0) return false;
+  return true;
+}
+
+}  // namespace
+
+cv::Mat HullMask(const cv::Mat& dilated_mask) {
+  const int factor =
+      (dilated_mask.cols + kHullMaskMaxWidth - 1) / kHullMaskMaxWidth;
+  if (factor <= 1) return dilated_mask;
+  cv::Mat pooled;
+  cv::resize(dilated_mask, pooled,
+             cv::Size((dilated_mask.cols + factor - 1) / factor,
+                      (dilated_mask.rows + factor - 1) / factor),
+             0, 0, cv::INTER_AREA);
+  return pooled > 0;
+}
+
+void SearchCarving::Add(const MvsView& view, const cv::Mat& hull_mask) {
+  View v;
+  v.view = &view;
+  v.mask = &hull_mask;
+  v.scale_x = static_cast<double>(hull_mask.cols) / view.camera.width;
+  v.scale_y = static_cast<double>(hull_mask.rows) / view.camera.height;
+  v.linear = IsLinear(view.camera);
+  v.k = Eigen::Vector3d(v.scale_x, v.scale_y, 1).asDiagonal() *
+        view.camera.CalibrationMatrix();
+  views.push_back(v);
+}
+
+void SearchCarving::Prepare(const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, Ray* ray) const {
+  ray->origin = origin;
+  ray->direction = direction;
+  ray->pixel_origin.resize(views.size());
+  ray->pixel_direction.resize(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    if (!views[v].linear) continue;
+    const Rigid3& cam_from_world = views[v].view->cam_from_world;
+    ray->pixel_origin[v] = views[v].k * (cam_from_world * origin);
+    ray->pixel_direction[v] =
+        views[v].k * (cam_from_world.rotation * direction);
+  }
+}
+
+bool SearchCarving::Inside(const Ray& ray, double depth) const {
+  int misses = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    bool off;
+    if (views[v].linear) {
+      const Eigen::Vector3d q =
+          ray.pixel_origin[v] + depth * ray.pixel_direction[v];
+      const double inv_z = 1.0 / q.z();
+      off =
+          q.z() > 0 && OffTheMask(*views[v].mask, q.x() * inv_z, q.y() * inv_z);
+    } else {
+      off = OffInView(views[v], ray.origin + depth * ray.direction);
+    }
+    if (off && ++misses > allowed_misses) return false;
+  }
+  return true;
+}
+
+bool SearchCarving::Inside(const Eigen::Vector3d& world_point) const {
+  int misses = 0;
+  for (const View& v : views) {
+    if (OffInView(v, world_point) && ++misses > allowed_misses) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -45,41 +139,40 @@ double DepthAt(const Segment& seg, const Eigen::Vector2d& u) {
 struct HistogramMask {
   static constexpr int kMinHistograms = 9;
   bool all = true;
-  uint64_t bits = ~uint64_t{0};
-  int used = 0, total = 0, orientations = 1;
+  // Per descriptor value: 0xff where its histogram is compared, else 0.
+  const uint8_t* keep = nullptr;
+  int used = 0, total = 0;
 
-  bool Uses(int value_index) const {
-    return all || ((bits >> (value_index / orientations)) & 1);
-  }
   double Scale(double sum) const { return all ? sum : sum * total / used; }
+  // As MaskedDaisyDistanceSquared (the same integer scaling).
   int Distance(const uint8_t* a, const uint8_t* b, int size) const {
     return all ? DaisyDistanceSquared(a, b, size)
-               : MaskedDaisyDistanceSquared(a, b, total, orientations, bits,
-                                            used);
+               : DaisyDistanceSquaredWhere(a, b, keep, size) * total / used;
   }
 };
 
+// `keep` holds the per-value bytes (the descriptor's size) while the result
+// is in use.
 HistogramMask MakeHistogramMask(const std::vector<DaisyGridPoint>& grid,
                                 int orientations, const cv::Mat& mask, int x,
-                                int y) {
+                                int y, std::vector<uint8_t>* keep) {
   HistogramMask hm;
   hm.total = static_cast<int>(grid.size());
   hm.used = hm.total;
-  hm.orientations = orientations;
-  if (mask.empty() || grid.size() > 64) return hm;
-  uint64_t bits = 0;
+  if (mask.empty()) return hm;
+  keep->resize(grid.size() * orientations);
   int used = 0;
   for (size_t h = 0; h < grid.size(); ++h) {
     const int gx = x + grid[h].dx, gy = y + grid[h].dy;
-    if (gx >= 0 && gy >= 0 && gx < mask.cols && gy < mask.rows &&
-        mask.at<uint8_t>(gy, gx) != 0) {
-      bits |= uint64_t{1} << h;
-      ++used;
-    }
+    const bool on = gx >= 0 && gy >= 0 && gx < mask.cols && gy < mask.rows &&
+                    mask.at<uint8_t>(gy, gx) != 0;
+    std::fill_n(keep->begin() + h * orientations, orientations,
+                on ? uint8_t{0xff} : uint8_t{0});
+    used += on;
   }
   if (used == hm.total || used < HistogramMask::kMinHistograms) return hm;
   hm.all = false;
-  hm.bits = bits;
+  hm.keep = keep->data();
   hm.used = used;
   return hm;
 }
@@ -102,22 +195,15 @@ bool InterpolatedDistance(const uint8_t* d_ref, const DenseDaisy& nbr,
   const uint8_t* corner[4];
   for (int k = 0; k < 4; ++k) {
     const int x = x0 + (k & 1), y = y0 + (k >> 1);
-    if (nbr.valid.at<uint8_t>(y, x) == 0) return false;
-    corner[k] =
-        nbr.data.data() + (static_cast<size_t>(y) * nbr.roi.width + x) * size;
+    corner[k] = nbr.AtLocal(x, y);
+    if (corner[k] == nullptr) return false;
   }
   const float w[4] = {static_cast<float>((1 - wx) * (1 - wy)),
                       static_cast<float>(wx * (1 - wy)),
                       static_cast<float>((1 - wx) * wy),
                       static_cast<float>(wx * wy)};
-  float sum = 0;
-  for (int i = 0; i < size; ++i) {
-    if (!hm.Uses(i)) continue;
-    const float v = w[0] * corner[0][i] + w[1] * corner[1][i] +
-                    w[2] * corner[2][i] + w[3] * corner[3][i];
-    const float d = static_cast<float>(d_ref[i]) - v;
-    sum += d * d;
-  }
+  const float sum = BlendedDaisyDistanceSquared(
+      d_ref, corner, w, hm.all ? nullptr : hm.keep, size);
   *distance = hm.Scale(sum);
   return true;
 }
@@ -133,6 +219,7 @@ double ParabolaOffset(double before, double middle, double after) {
 PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
                     const cv::Mat& ref_mask, const MvsView& neighbour,
                     const DenseDaisy& nbr_desc, const BoundingSphere& sphere,
+                    const SearchCarving& carving,
                     const DaisyMvsOptions& options, PairMatchStats* stats) {
   const int stride = options.stride;
   const int rows = (ref.gray.rows + stride - 1) / stride;
@@ -150,7 +237,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   const double inv_scale = 1.0 / (255.0 * 255.0);
   const double inv_sigma = 1.0 / options.score_sigma;
   const double log_ratio = std::log(options.ratio_threshold);
-  long pixels = 0, in_range = 0, accepted = 0, samples = 0;
+  long pixels = 0, in_range = 0, accepted = 0, samples = 0, carved = 0;
   bool linear = true;
   for (double extra : neighbour.camera.ExtraParams()) linear &= extra == 0.0;
   const std::vector<DaisyGridPoint> grid = DaisyGrid(options.daisy);
@@ -158,10 +245,12 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   const cv::Mat& histogram_mask =
       options.mask_descriptor_histograms ? ref.mask : no_mask;
 
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pixels, in_range, accepted, samples)
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pixels, in_range, accepted, samples, carved)
   for (int r = 0; r < rows; ++r) {
     std::vector<int> distance(options.max_samples);
     std::vector<double> fine;
+    std::vector<uint8_t> keep;
+    SearchCarving::Ray carve_ray;
     const uint8_t* mask_row = ref_mask.ptr<uint8_t>(r * stride);
     for (int c = 0; c < cols; ++c) {
       const int x = c * stride, y = r * stride;
@@ -197,9 +286,10 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
           static_cast<int>(std::ceil(length_px / options.sample_step_px)) + 1,
           2, options.max_samples);
 
+      if (!carving.empty()) carving.Prepare(ref_centre, ray, &carve_ray);
       const uint8_t* d_ref = ref_desc.At(x, y);
       const HistogramMask hm = MakeHistogramMask(
-          grid, options.daisy.orientations, histogram_mask, x, y);
+          grid, options.daisy.orientations, histogram_mask, x, y, &keep);
       const Eigen::Vector2d px0 = neighbour.camera.ImgFromCam(seg.u0);
       const Eigen::Vector2d px_step =
           (neighbour.camera.ImgFromCam(seg.u1) - px0) / (n - 1);
@@ -216,14 +306,19 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
         if (static_cast<unsigned>(lx) <
                 static_cast<unsigned>(nbr_desc.roi.width) &&
             static_cast<unsigned>(ly) <
-                static_cast<unsigned>(nbr_desc.roi.height) &&
-            nbr_desc.valid.at<uint8_t>(ly, lx) != 0) {
-          d = hm.Distance(
-              d_ref,
-              nbr_desc.data.data() +
-                  (static_cast<size_t>(ly) * nbr_desc.roi.width + lx) * size,
-              size);
-          ++samples;
+                static_cast<unsigned>(nbr_desc.roi.height)) {
+          if (const uint8_t* d_nbr = nbr_desc.AtLocal(lx, ly)) {
+            if (carving.empty() ||
+                carving.Inside(
+                    carve_ray,
+                    DepthAt(seg, seg.u0 + (static_cast<double>(k) / (n - 1)) *
+                                              delta))) {
+              d = hm.Distance(d_ref, d_nbr, size);
+              ++samples;
+            } else {
+              ++carved;
+            }
+          }
         }
         distance[k] = d;
         if (d < best_distance) {
@@ -300,6 +395,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
     stats->pixels_in_range += in_range;
     stats->accepted += accepted;
     stats->samples += samples;
+    stats->carved += carved;
   }
   return result;
 }

@@ -36,7 +36,8 @@ std::string DaisyMvsOptions::MatchingFingerprint() const {
       << " " << min_consistent_pairs << " dilation " << mask_dilation_px
       << " hmask " << mask_descriptor_histograms << " fill " << fill_background
       << " ncc " << ncc_window_radius << " " << ncc_silhouette_margin_px << " "
-      << ncc_search_ground_px << " " << ncc_step_ground_px;
+      << ncc_search_ground_px << " " << ncc_step_ground_px << " carve "
+      << search_carving_views << " " << search_carving_misses;
   return out.str();
 }
 
@@ -80,6 +81,10 @@ bool DaisyMvsOptions::Check(std::string* error) const {
   if (refinement_steps < 0 || refinement_steps > 64)
     return fail(StrCat("refinement_steps = ", refinement_steps,
                        ". Violated constraint: 0 <= refinement_steps <= 64"));
+  if (search_carving_views < 0 || search_carving_misses < 0)
+    return fail(StrCat("search_carving_views = ", search_carving_views,
+                       ", search_carving_misses = ", search_carving_misses,
+                       ". Violated constraint: both >= 0"));
   if (!(score_sigma > 0))
     return fail(StrCat("score_sigma = ", score_sigma,
                        ". Violated constraint: score_sigma > 0"));

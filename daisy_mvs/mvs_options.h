@@ -76,6 +76,18 @@ struct DaisyMvsOptions {
   // decide the match. Pixels with fewer than 9 of the 25 inside use all.
   bool mask_descriptor_histograms = true;
 
+  // The visual hull bounds the depth search (SearchCarving in
+  // epipolar_matcher.h): a sample is compared only when its point projects
+  // into the dilated masks of all but search_carving_misses of
+  // search_carving_views views chosen about 90 degrees from the reference
+  // (0 = off: the whole bounding sphere, as the paper). On the synthetic
+  // specimen at 1600x1200 (daisy_mvs_bench, stride 2) 4 views with 1 miss
+  // raised completeness at 2 ground px from 0.794 to 0.922 (wings 0.49 to
+  // 0.87) and F from 0.829 to 0.885, compared 70 % fewer samples, and cost
+  // 0.03 ground px of median accuracy (0.651 to 0.682).
+  int search_carving_views = 4;
+  int search_carving_misses = 1;
+
   // Score S = exp(-||d_i - d_j||^2 / sigma), descriptors of unit histograms.
   double score_sigma = 4.0;
   // Accept the best depth only if S_best / S_second exceeds this (paper).

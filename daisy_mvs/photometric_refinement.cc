@@ -68,6 +68,27 @@ struct NeighbourRays {
   Eigen::Matrix3d nbr_from_ref;
   Eigen::Vector3d a;               // reference centre, neighbour coords
   std::vector<Eigen::Vector3d> b;  // window rays, neighbour coords
+  // Without distortion a point's pixel is K p / z: with ka = K a and
+  // kb = K b, a depth step costs two multiply-adds and a division per pixel
+  // instead of a camera-model projection.
+  bool linear = false;
+  Eigen::Matrix3d k;
+  Eigen::Vector3d ka;
+  std::vector<Eigen::Vector3d> kb;
+
+  // The neighbour's pixel of window pixel `i` at depth `d`; false behind it.
+  bool Project(int i, double d, Eigen::Vector2d* px) const {
+    if (linear) {
+      const Eigen::Vector3d q = ka + d * kb[i];
+      if (!(q.z() > 0)) return false;
+      *px = q.head<2>() / q.z();
+      return true;
+    }
+    const Eigen::Vector3d p = a + d * b[i];
+    if (!(p.z() > 0)) return false;
+    *px = view->camera.ImgFromCam(p.head<2>() / p.z());
+    return true;
+  }
 };
 
 }  // namespace
@@ -127,6 +148,12 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
           world_from_ref.toRotationMatrix();
       rays[j].a = neighbours[j]->cam_from_world * ref_centre;
       rays[j].b.resize(window);
+      rays[j].linear = true;
+      for (double extra : neighbours[j]->camera.ExtraParams())
+        rays[j].linear &= extra == 0.0;
+      rays[j].k = neighbours[j]->camera.CalibrationMatrix();
+      rays[j].ka = rays[j].k * rays[j].a;
+      rays[j].kb.resize(window);
     }
     for (int c = 0; c < depth.cols; ++c) {
       const float d0 = depth.at<float>(r, c);
@@ -161,6 +188,7 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
           for (int dx = -radius; dx <= radius; ++dx, ++k) {
             nr.b[k] = nr.nbr_from_ref * ref.camera.RayFromPixel(Eigen::Vector2d(
                                             x + dx + 0.5, y + dy + 0.5));
+            nr.kb[k] = nr.k * nr.b[k];
           }
         }
       }
@@ -175,11 +203,8 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
           for (int k = 0; k < window; ++k) {
             use[k] = 0;
             if (!in_ref[k]) continue;
-            const Eigen::Vector3d p = nr.a + d * nr.b[k];
-            if (p.z() <= 0) continue;
-            const Eigen::Vector2d px =
-                nr.view->camera.ImgFromCam(p.head<2>() / p.z());
-            if (!InMask(*nr.core, px.x(), px.y()) ||
+            Eigen::Vector2d px;
+            if (!nr.Project(k, d, &px) || !InMask(*nr.core, px.x(), px.y()) ||
                 !SampleBilinear(nr.view->gray, px.x(), px.y(), &b[k]))
               continue;
             use[k] = 1;

@@ -40,7 +40,8 @@ class ViewDepthStore {
 
 // What the depth of reference view `view` depends on, as a hex digest: the
 // matching options (with the DAISY radius already chosen), the depth range,
-// and the pixels, masks, cameras and poses of the view and its neighbours.
+// and the pixels, masks, cameras and poses of the view and its neighbours
+// (every view it was matched against or carved with).
 std::string ViewDepthKey(const std::vector<MvsView>& views, int view,
                          const std::vector<int>& neighbours,
                          const DaisyMvsOptions& options,
