@@ -76,6 +76,12 @@ std::vector<double> Camera::ExtraParams() const {
   return extra;
 }
 
+bool Camera::HasDistortion() const {
+  for (double extra : ExtraParams())
+    if (extra != 0.0) return true;
+  return false;
+}
+
 Eigen::Vector2d Camera::ImgFromCam(const Eigen::Vector2d& uv) const {
   Eigen::Vector2d xy(0, 0);
   VisitCameraModel(model_id, [&](auto model) {

@@ -37,6 +37,9 @@ struct Camera {
   double PrincipalPointY() const;
   // Parameters after the focal lengths and principal point.
   std::vector<double> ExtraParams() const;
+  // Some distortion parameter is non-zero (else pixels are K times the
+  // normalised coordinates, which hot loops use directly).
+  bool HasDistortion() const;
 
   // Normalised camera coordinates -> pixels (distortion applied).
   Eigen::Vector2d ImgFromCam(const Eigen::Vector2d& uv) const;

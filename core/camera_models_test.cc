@@ -61,6 +61,11 @@ TEST(CameraModels, SimpleRadialDistortsByHand) {
   const Eigen::Vector2d xy = camera.ImgFromCam(Eigen::Vector2d(0.2, 0.0));
   EXPECT_NEAR(xy.x(), 50 + 1000 * 0.2 * 1.004, 1e-9);
   EXPECT_NEAR(xy.y(), 50, 1e-12);
+  EXPECT_TRUE(camera.HasDistortion());
+  camera.params[3] = 0.0;
+  EXPECT_FALSE(camera.HasDistortion());
+  EXPECT_FALSE(Camera::FromFocalLength(CameraModelId::kPinhole, 500, 640, 480)
+                   .HasDistortion());
 }
 
 class CameraModelRoundTrip : public ::testing::TestWithParam<CameraModelId> {};

@@ -42,12 +42,6 @@ bool OffInView(const SearchCarving::View& v, const Eigen::Vector3d& point) {
   return OffTheMask(*v.mask, px.x() * v.scale_x, px.y() * v.scale_y);
 }
 
-bool IsLinear(const Camera& camera) {
-  for (double extra : camera.ExtraParams())
-    if (extra != 0.0) return false;
-  return true;
-}
-
 }  // namespace
 
 cv::Mat HullMask(const cv::Mat& dilated_mask) {
@@ -68,7 +62,7 @@ void SearchCarving::Add(const MvsView& view, const cv::Mat& hull_mask) {
   v.mask = &hull_mask;
   v.scale_x = static_cast<double>(hull_mask.cols) / view.camera.width;
   v.scale_y = static_cast<double>(hull_mask.rows) / view.camera.height;
-  v.linear = IsLinear(view.camera);
+  v.linear = !view.camera.HasDistortion();
   v.k = Eigen::Vector3d(v.scale_x, v.scale_y, 1).asDiagonal() *
         view.camera.CalibrationMatrix();
   views.push_back(v);
@@ -238,8 +232,7 @@ PairDepth MatchPair(const MvsView& ref, const DenseDaisy& ref_desc,
   const double inv_sigma = 1.0 / options.score_sigma;
   const double log_ratio = std::log(options.ratio_threshold);
   long pixels = 0, in_range = 0, accepted = 0, samples = 0, carved = 0;
-  bool linear = true;
-  for (double extra : neighbour.camera.ExtraParams()) linear &= extra == 0.0;
+  const bool linear = !neighbour.camera.HasDistortion();
   const std::vector<DaisyGridPoint> grid = DaisyGrid(options.daisy);
   const cv::Mat no_mask;
   const cv::Mat& histogram_mask =

@@ -148,9 +148,7 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
           world_from_ref.toRotationMatrix();
       rays[j].a = neighbours[j]->cam_from_world * ref_centre;
       rays[j].b.resize(window);
-      rays[j].linear = true;
-      for (double extra : neighbours[j]->camera.ExtraParams())
-        rays[j].linear &= extra == 0.0;
+      rays[j].linear = !neighbours[j]->camera.HasDistortion();
       rays[j].k = neighbours[j]->camera.CalibrationMatrix();
       rays[j].ka = rays[j].k * rays[j].a;
       rays[j].kb.resize(window);
