@@ -104,6 +104,11 @@ std::vector<PlannedStep> PlanSteps(const fs::path& folder,
     if (config.acquire_simulate)
       acquire.commands.back().push_back("--simulate");
     AddArgs(&acquire, config, "acquire", schemas);
+    // A rerun after a kill continues with the first missing shot: the
+    // pipeline never re-shoots a specimen (on a new folder it starts one).
+    std::vector<std::string>& args = acquire.commands.back();
+    if (std::find(args.begin(), args.end(), "--resume") == args.end())
+      args.push_back("--resume");
     acquire.reads_rig = true;
     acquire.outputs = {"raw", "acquisition.json"};
     acquire.required_outputs = {"raw"};

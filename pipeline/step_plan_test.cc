@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/test_util.h"
@@ -40,6 +42,20 @@ TEST(StepPlan, ARigFolderWithSlicesGetsTheRigSteps) {
                                       "rig"}));
   EXPECT_EQ(Get(plan, "eval").commands.size(), 2u);
   EXPECT_TRUE(Get(plan, "densify").reads_rig);
+}
+
+TEST(StepPlan, AcquireAlwaysResumes) {
+  const fs::path dir = testing::FreshTempDir("plan_acquire");
+  WriteFileAtomically(dir / "rig.yaml", "");
+  PipelineConfig config;
+  config.enabled["acquire"] = true;
+  config.acquire_simulate = true;
+  const auto plan = PlanSteps(dir, config, AllAvailable());
+  const PlannedStep& acquire = Get(plan, "acquire");
+  ASSERT_TRUE(acquire.needed);
+  const std::vector<std::string>& args = acquire.commands.at(0);
+  EXPECT_EQ(std::count(args.begin(), args.end(), "--resume"), 1);
+  EXPECT_EQ(std::count(args.begin(), args.end(), "--simulate"), 1);
 }
 
 TEST(StepPlan, NoSlicesNoTruthAndRefinerNoneSkipThoseSteps) {

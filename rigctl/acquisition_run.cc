@@ -188,24 +188,23 @@ AcquisitionSummary RunAcquisition(const fs::path& folder, const RigModel& rig,
                                Where(shot, summary.planned), resume_hint),
                         false);
     }
+    // Killed after the file, before its record: the file is kept, and
+    // recorded with the position the motors take for it again (the same
+    // whole steps), so the record equals an uninterrupted run's.
     const auto left = left_files.find(shot.stem);
-    if (left != left_files.end()) {  // killed after the file, before its record
-      log.Append(Record(shot, shot.target, left->second,
-                        FileChecksum(raw / left->second)));
-      ++summary.adopted;
-      progress.Advance();
-      continue;
-    }
+    const bool adopt = left != left_files.end();
     for (int attempt = 0;; ++attempt) {
       try {
         controller.MoveTo(shot.target);
         if (options.checkpoint) options.checkpoint("moved", shot.index);
-        if (options.policy.settle_ms > 0)
+        if (options.policy.settle_ms > 0 && !adopt)
           std::this_thread::sleep_for(
               std::chrono::milliseconds(options.policy.settle_ms));
         const RigPosition at = controller.Position();
-        const std::string file = camera.Capture({raw, shot.stem, at});
-        if (options.checkpoint) options.checkpoint("captured", shot.index);
+        const std::string file =
+            adopt ? left->second : camera.Capture({raw, shot.stem, at});
+        if (options.checkpoint && !adopt)
+          options.checkpoint("captured", shot.index);
         log.Append(Record(shot, at, file, FileChecksum(raw / file)));
         if (options.checkpoint) options.checkpoint("recorded", shot.index);
         break;
@@ -232,7 +231,7 @@ AcquisitionSummary RunAcquisition(const fs::path& folder, const RigModel& rig,
                                ": ", e.what(), resume_hint));
       }
     }
-    ++summary.taken;
+    ++(adopt ? summary.adopted : summary.taken);
     progress.Advance();
   }
   progress.Finish();

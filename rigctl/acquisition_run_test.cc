@@ -69,10 +69,19 @@ AcquisitionOptions FastOptions(bool resume) {
   return o;
 }
 
+// Motors of 200 steps x 16 microsteps per turn on a direct drive (8.9 steps
+// per degree) and a coarse rail: pan 120 and rail 1.5 are not whole steps.
+GrblEmulatorOptions CoarseSteps() {
+  GrblEmulatorOptions o;
+  o.steps_per_unit = {3200.0 / 360, 3200.0 / 360, 2.5};
+  return o;
+}
+
 // An emulated rig, connected.
 struct EmulatedRig {
-  EmulatedRig()
-      : controller(OpenTermiosTransport(emulator.port(), 115200), Options()) {
+  explicit EmulatedRig(const GrblEmulatorOptions& emulated = {})
+      : emulator(emulated),
+        controller(OpenTermiosTransport(emulator.port(), 115200), Options()) {
     controller.Connect();
   }
   static GrblOptions Options() {
@@ -87,8 +96,9 @@ struct EmulatedRig {
 };
 
 AcquisitionSummary Acquire(const fs::path& folder, PoseCamera& camera,
-                           const AcquisitionOptions& options) {
-  EmulatedRig rig;
+                           const AcquisitionOptions& options,
+                           const GrblEmulatorOptions& emulated = {}) {
+  EmulatedRig rig(emulated);
   return RunAcquisition(folder, RigModel(SmallRig()), rig.controller, camera,
                         options);
 }
@@ -105,14 +115,20 @@ json Comparable(const fs::path& folder) {
   return {{"records", records}, {"files", files}};
 }
 
-const json& Reference() {
-  static const json reference = [] {
-    const fs::path dir = testing::FreshTempDir("acq_run_reference");
-    PoseCamera camera;
-    Acquire(dir, camera, FastOptions(false));
-    return Comparable(dir);
-  }();
-  return reference;
+json MakeReference(const std::string& name,
+                   const GrblEmulatorOptions& emulated) {
+  const fs::path dir = testing::FreshTempDir(name);
+  PoseCamera camera;
+  Acquire(dir, camera, FastOptions(false), emulated);
+  return Comparable(dir);
+}
+
+// An uninterrupted run's folder, on fine (GRBL's default) or coarse steps.
+const json& Reference(bool coarse = false) {
+  static const json fine = MakeReference("acq_run_reference", {});
+  static const json coarse_steps =
+      MakeReference("acq_run_reference_coarse", CoarseSteps());
+  return coarse ? coarse_steps : fine;
 }
 
 TEST(AcquisitionRunTest, ShootsThePlanInRigOrderWithChecksums) {
@@ -145,6 +161,25 @@ TEST(AcquisitionRunTest, ShootsThePlanInRigOrderWithChecksums) {
     EXPECT_TRUE(r.contains("time"));
   }
   EXPECT_EQ(Comparable(dir), Reference());
+}
+
+TEST(AcquisitionRunTest, TheCameraSeesWhereTheMotorsStopped) {
+  const fs::path dir = testing::FreshTempDir("acq_run_coarse");
+  PoseCamera camera;
+  EXPECT_TRUE(
+      Acquire(dir, camera, FastOptions(false), CoarseSteps()).complete());
+  const json doc = json::parse(ReadFileToString(dir / "acquisition.json"));
+  const json& r = doc["records"][7];  // t0_p01_s01
+  ASSERT_EQ(r["file"], "raw/t0_p01_s01.txt");
+  EXPECT_DOUBLE_EQ(r["pan_deg"].get<double>(), 120.0);  // planned
+  EXPECT_DOUBLE_EQ(r["rail_mm"].get<double>(), 1.5);
+  // 1067 and 4 whole steps: the camera got these, not the plan's.
+  EXPECT_NEAR(r["measured"]["pan_deg"].get<double>(), 1067 / (3200.0 / 360),
+              1e-3);
+  EXPECT_DOUBLE_EQ(r["measured"]["rail_mm"].get<double>(), 1.6);
+  const std::string seen = ReadFileToString(dir / "raw" / "t0_p01_s01.txt");
+  EXPECT_NE(seen.find(" 1.600"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("120.000"), std::string::npos) << seen;
 }
 
 TEST(AcquisitionRunTest, RefusesAStartedFolderWithoutResume) {
@@ -219,7 +254,7 @@ TEST(AcquisitionRunTest, AHardErrorStopsAndResumeCompletes) {
 TEST(AcquisitionRunTest, ADisconnectStopsWithTheResumeHint) {
   const fs::path dir = testing::FreshTempDir("acq_run_disconnect");
   GrblEmulatorOptions faulty;
-  faulty.faults.disconnect_at_line = 5;  // $X, then moves 1..3, then gone
+  faulty.faults.disconnect_at_line = 6;  // $X, $$, moves 1..3, then gone
   GrblEmulator emulator(faulty);
   GrblController controller(OpenTermiosTransport(emulator.port(), 115200),
                             EmulatedRig::Options());
@@ -267,7 +302,10 @@ TEST(AcquisitionRunTest, CtrlCStopsBetweenShots) {
 // Runs the acquisition in a child process that SIGKILLs itself at `point`
 // of shot `shot`, then resumes here.
 void KillAndResume(const std::string& name, const char* point, int shot,
-                   bool tear_log_tail) {
+                   bool tear_log_tail, bool coarse = false) {
+  const GrblEmulatorOptions emulated =
+      coarse ? CoarseSteps() : GrblEmulatorOptions{};
+  Reference(coarse);  // made before the fork, not in the child
   const fs::path dir = testing::FreshTempDir("acq_run_kill_" + name);
   const pid_t child = fork();
   ASSERT_GE(child, 0);
@@ -278,7 +316,7 @@ void KillAndResume(const std::string& name, const char* point, int shot,
     };
     try {
       PoseCamera camera;
-      Acquire(dir, camera, options);
+      Acquire(dir, camera, options, emulated);
     } catch (...) {
     }
     _exit(3);  // not killed: the test fails below
@@ -293,7 +331,8 @@ void KillAndResume(const std::string& name, const char* point, int shot,
     WriteFileAtomically(dir / "acquisition.json", text);
   }
   PoseCamera camera;
-  const AcquisitionSummary s = Acquire(dir, camera, FastOptions(true));
+  const AcquisitionSummary s =
+      Acquire(dir, camera, FastOptions(true), emulated);
   EXPECT_TRUE(s.complete());
   EXPECT_EQ(s.already_done + s.adopted + camera.captures, 12)
       << "a shot was lost or taken twice";
@@ -301,7 +340,7 @@ void KillAndResume(const std::string& name, const char* point, int shot,
   if (std::string(point) == "captured") {
     EXPECT_EQ(s.adopted, 1);
   }
-  EXPECT_EQ(Comparable(dir), Reference()) << "killed at " << point;
+  EXPECT_EQ(Comparable(dir), Reference(coarse)) << "killed at " << point;
 }
 
 TEST(AcquisitionRunTest, ResumesAfterAKillBeforeTheFirstShot) {
@@ -318,6 +357,11 @@ TEST(AcquisitionRunTest, ResumesAfterAKillOnTheLastShot) {
 }
 TEST(AcquisitionRunTest, ResumesAfterAKillThatTornTheLog) {
   KillAndResume("torn", "recorded", 8, true);
+}
+// The kept file's record holds the whole steps the motors stop at, as the
+// uninterrupted run's does (shot 7 is pan 120, rail 1.5).
+TEST(AcquisitionRunTest, ResumesAfterAKillBetweenFileAndRecordOnCoarseSteps) {
+  KillAndResume("captured7_coarse", "captured", 7, false, /*coarse=*/true);
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "rigctl/grbl_controller.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "core/error.h"
@@ -109,8 +111,34 @@ void GrblController::Connect() {
                 " is in alarm (locked after reset); home it ($H) or set "
                 "hardware.motion.on_connect to home or unlock"));
   }
+  ReadStepsPerUnit();
   status_ = QueryStatus();
   LogDebug("grbl: connected, ", Describe(), ", state ", status_.state);
+}
+
+void GrblController::ReadStepsPerUnit() {
+  std::vector<std::string> settings;
+  try {
+    Command("$$", options_.reply_timeout_ms, &settings);
+  } catch (const DeviceError& e) {
+    LogWarning("grbl: cannot read $100-$102 (", e.what(),
+               "); moves must end within hardware.motion.position_tolerance");
+    return;
+  }
+  for (const std::string& s : settings) {  // "$100=250.000": X steps/unit
+    if (s.size() > 5 && s.compare(0, 3, "$10") == 0 && s[3] >= '0' &&
+        s[3] <= '2' && s[4] == '=')
+      steps_per_unit_[s[3] - '0'] = std::strtod(s.c_str() + 5, nullptr);
+  }
+  LogDebug("grbl: steps per unit ", steps_per_unit_[0], ", ",
+           steps_per_unit_[1], ", ", steps_per_unit_[2]);
+}
+
+double GrblController::Tolerance(int k) const {
+  const double steps = steps_per_unit_[k];
+  // Half a step, plus the report's rounding to 3 decimals.
+  const double half_step = steps > 0 ? 0.5 / steps + 0.0005 + 1e-9 : 0.0;
+  return std::max(options_.position_tolerance, half_step);
 }
 
 void GrblController::CheckUnsolicited(const std::string& line) {
@@ -126,7 +154,8 @@ void GrblController::CheckUnsolicited(const std::string& line) {
   }
 }
 
-void GrblController::Command(const std::string& line, int timeout_ms) {
+void GrblController::Command(const std::string& line, int timeout_ms,
+                             std::vector<std::string>* replies) {
   transport_->Write(line + "\n");
   const Clock::time_point deadline =
       Clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -149,6 +178,7 @@ void GrblController::Command(const std::string& line, int timeout_ms) {
     }
     CheckUnsolicited(reply);
     if (reply.rfind("[MSG:", 0) == 0) LogDebug("grbl: ", reply);
+    if (replies) replies->push_back(reply);
   }
 }
 
@@ -168,10 +198,16 @@ GrblStatus GrblController::QueryStatus() {
                     /*transient=*/true);
 }
 
-RigPosition GrblController::ToRig(const std::array<double, 3>& p) const {
+std::array<double, 3> GrblController::WorkPosition(
+    const std::array<double, 3>& p) const {
   std::array<double, 3> work = p;
   if (status_.has_machine_position)
     for (int i = 0; i < 3; ++i) work[i] -= work_offset_[i];
+  return work;
+}
+
+RigPosition GrblController::ToRig(const std::array<double, 3>& p) const {
+  const std::array<double, 3> work = WorkPosition(p);
   auto get = [&](const GrblAxis& axis) {
     return work[AxisIndex(axis.letter)] / axis.scale;
   };
@@ -183,11 +219,16 @@ RigPosition GrblController::Position() {
   return ToRig(status_.position);
 }
 
-std::string GrblController::MoveLine(const RigPosition& target) const {
+std::array<double, 3> GrblController::ToGrbl(const RigPosition& rig) const {
   std::array<double, 3> grbl{};
-  grbl[AxisIndex(options_.tilt.letter)] = target.tilt_deg * options_.tilt.scale;
-  grbl[AxisIndex(options_.pan.letter)] = target.pan_deg * options_.pan.scale;
-  grbl[AxisIndex(options_.rail.letter)] = target.rail_mm * options_.rail.scale;
+  grbl[AxisIndex(options_.tilt.letter)] = rig.tilt_deg * options_.tilt.scale;
+  grbl[AxisIndex(options_.pan.letter)] = rig.pan_deg * options_.pan.scale;
+  grbl[AxisIndex(options_.rail.letter)] = rig.rail_mm * options_.rail.scale;
+  return grbl;
+}
+
+std::string GrblController::MoveLine(const RigPosition& target) const {
+  const std::array<double, 3> grbl = ToGrbl(target);
   char line[128];
   std::snprintf(line, sizeof(line), "G90 G0 X%.3f Y%.3f Z%.3f", grbl[0],
                 grbl[1], grbl[2]);
@@ -198,6 +239,8 @@ void GrblController::WaitUntilIdleAt(const RigPosition& target) {
   const Clock::time_point deadline =
       Clock::now() + std::chrono::milliseconds(
                          static_cast<long>(options_.move_timeout_s * 1000));
+  std::array<double, 3> goal = ToGrbl(target);  // as sent: 3 decimals
+  for (double& g : goal) g = std::round(g * 1000.0) / 1000.0;
   int missed_reports = 0, idle_elsewhere = 0;
   while (true) {
     if (Cancelled()) {
@@ -217,18 +260,12 @@ void GrblController::WaitUntilIdleAt(const RigPosition& target) {
                   "it ($H) before resuming"));
     }
     if (state == "Idle") {
+      const std::array<double, 3> work = WorkPosition(status_.position);
+      bool arrived = true;
+      for (int k = 0; k < 3; ++k)
+        arrived = arrived && std::abs(work[k] - goal[k]) <= Tolerance(k);
+      if (arrived) return;
       const RigPosition at = ToRig(status_.position);
-      const double tol_tilt =
-          options_.position_tolerance / std::abs(options_.tilt.scale);
-      const double tol_pan =
-          options_.position_tolerance / std::abs(options_.pan.scale);
-      const double tol_rail =
-          options_.position_tolerance / std::abs(options_.rail.scale);
-      if (std::abs(at.tilt_deg - target.tilt_deg) <= tol_tilt &&
-          std::abs(at.pan_deg - target.pan_deg) <= tol_pan &&
-          std::abs(at.rail_mm - target.rail_mm) <= tol_rail) {
-        return;
-      }
       // Idle elsewhere: the line never arrived (MoveTo may be retried, the
       // move is absolute). A few polls first: GRBL can report Idle for an
       // instant before a just-queued block starts.
@@ -241,10 +278,11 @@ void GrblController::WaitUntilIdleAt(const RigPosition& target) {
       }
     }
     if (Clock::now() > deadline) {
+      Abort();  // a stalled or runaway move must not go on
       Hard(StrCat(Describe(), ": move not finished after ",
                   options_.move_timeout_s, " s (state ", status_.state,
-                  "); check the motors, the driver's power and "
-                  "hardware.motion.move_timeout_s"));
+                  "); stopped it (feed hold and reset); check the motors, "
+                  "the driver's power and hardware.motion.move_timeout_s"));
     }
     Sleep(options_.poll_interval_ms);
   }

@@ -4,8 +4,10 @@
 // as soon as a line is queued, long before the motors stop).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "rigctl/grbl_protocol.h"
 #include "rigctl/motion_controller.h"
@@ -38,8 +40,10 @@ struct GrblOptions {
   double move_timeout_s = 120.0;
   // Interval between `?` status polls while moving.
   int poll_interval_ms = 50;
-  // A move is done when every axis is within this of its target (GRBL
-  // reports 3 decimals).
+  // A move is done when every axis is within this (GRBL units) of its
+  // target (GRBL reports 3 decimals), or within half a step of it when that
+  // is more: GRBL stops on the whole step nearest the target, and its steps
+  // per unit ($100-$102) are read from `$$` on connecting.
   double position_tolerance = 0.002;
 
   bool Check(std::string* error) const;
@@ -63,13 +67,22 @@ class GrblController : public MotionController {
  private:
   void WaitForBanner();
   // Sends a line and waits for ok; throws for error:N / ALARM:N / timeout.
-  void Command(const std::string& line, int timeout_ms);
+  // The lines before the ok go to `replies` when given.
+  void Command(const std::string& line, int timeout_ms,
+               std::vector<std::string>* replies = nullptr);
+  // Reads $100-$102 (steps per unit) from `$$`; a failure only warns.
+  void ReadStepsPerUnit();
+  // How far (GRBL units) GRBL axis k may stop from a target.
+  double Tolerance(int k) const;
   GrblStatus QueryStatus();
   // Throws for a line that arrived unasked and means trouble (ALARM:N, a
   // banner after an unexpected reset); other lines are skipped.
   void CheckUnsolicited(const std::string& line);
   void WaitUntilIdleAt(const RigPosition& target);
   RigPosition ToRig(const std::array<double, 3>& grbl) const;
+  // Work coordinates of a status report's position (MPos less WCO).
+  std::array<double, 3> WorkPosition(const std::array<double, 3>& p) const;
+  std::array<double, 3> ToGrbl(const RigPosition& rig) const;
   std::string MoveLine(const RigPosition& target) const;
 
   std::unique_ptr<SerialTransport> transport_;
@@ -77,6 +90,7 @@ class GrblController : public MotionController {
   std::string version_;
   GrblStatus status_;
   std::array<double, 3> work_offset_{};
+  std::array<double, 3> steps_per_unit_{};  // X Y Z; 0 = not known
 };
 
 }  // namespace ento3d

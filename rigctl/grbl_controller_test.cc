@@ -44,6 +44,10 @@ DeviceError Thrown(F f) {
   return DeviceError("", false);
 }
 
+// Connect sends two lines ($X to unlock, $$ for the steps per unit); the
+// first move is line 3.
+constexpr int kFirstMove = 3;
+
 bool Contains(const DeviceError& e, const std::string& part) {
   return std::string(e.what()).find(part) != std::string::npos;
 }
@@ -75,6 +79,42 @@ TEST(GrblControllerTest, ReturnsOnlyWhenTheMotorsStandAtTheTarget) {
   EXPECT_DOUBLE_EQ(at[0], 10.0);
   EXPECT_DOUBLE_EQ(at[1], 20.0);
   EXPECT_DOUBLE_EQ(at[2], 1.0);
+}
+
+TEST(GrblControllerTest, AcceptsTheNearestWholeStepAsTheTarget) {
+  GrblEmulatorOptions coarse;  // 200 steps x 16 microsteps per turn, direct
+  coarse.steps_per_unit = {3200.0 / 360, 3200.0 / 360, 2.5};
+  Rig rig(coarse);
+  rig.controller.Connect();  // reads $100-$102 from `$$`
+  rig.controller.MoveTo({10.0, 33.3, 0.7});
+  const RigPosition p = rig.controller.Position();
+  EXPECT_NEAR(p.tilt_deg, 89 / (3200.0 / 360), 1e-3);  // 10.0125, not 10
+  EXPECT_NEAR(p.pan_deg, 296 / (3200.0 / 360), 1e-3);
+  EXPECT_NEAR(p.rail_mm, 0.8, 1e-9);
+  // A lost line is still told from a move that ended half a step off.
+  GrblEmulatorOptions lossy = coarse;
+  lossy.faults.lose_line = kFirstMove;
+  Rig lost(lossy);
+  lost.controller.Connect();
+  const DeviceError e = Thrown([&] {
+    lost.controller.MoveTo({5.0, 6.0, 7.0});
+  });
+  EXPECT_TRUE(e.transient()) << e.what();
+}
+
+TEST(GrblControllerTest, AMoveThatNeverEndsIsHeldAndReset) {
+  GrblEmulatorOptions stuck;
+  stuck.move_seconds = 30;
+  GrblOptions o = FastOptions();
+  o.move_timeout_s = 0.1;
+  Rig rig(stuck, o);
+  rig.controller.Connect();
+  const int resets_after_connect = rig.emulator.soft_resets();
+  const DeviceError e = Thrown([&] { rig.controller.MoveTo({90, 0, 0}); });
+  EXPECT_FALSE(e.transient());
+  EXPECT_TRUE(Contains(e, "move not finished")) << e.what();
+  EXPECT_EQ(rig.emulator.feed_holds(), 1);  // the motors were stopped
+  EXPECT_EQ(rig.emulator.soft_resets(), resets_after_connect + 1);
 }
 
 TEST(GrblControllerTest, MapsAxesAndScales) {
@@ -117,7 +157,7 @@ TEST(GrblControllerTest, RefusesALockedBoardWhenToldNotToUnlock) {
 
 TEST(GrblControllerTest, ADroppedOkIsRecoveredByPolling) {
   GrblEmulatorOptions faulty;
-  faulty.faults.drop_ok_at_line = 2;  // line 1 is $X, line 2 the move
+  faulty.faults.drop_ok_at_line = kFirstMove;
   Rig rig(faulty);
   rig.controller.Connect();
   rig.controller.MoveTo({5.0, 6.0, 7.0});
@@ -126,7 +166,7 @@ TEST(GrblControllerTest, ADroppedOkIsRecoveredByPolling) {
 
 TEST(GrblControllerTest, ALostLineIsTransientAndARetrySucceeds) {
   GrblEmulatorOptions faulty;
-  faulty.faults.lose_line = 2;
+  faulty.faults.lose_line = kFirstMove;
   Rig rig(faulty);
   rig.controller.Connect();
   const DeviceError e = Thrown([&] { rig.controller.MoveTo({5.0, 6.0, 7.0}); });
@@ -147,7 +187,7 @@ TEST(GrblControllerTest, ADroppedStatusReportIsPolledAgain) {
 
 TEST(GrblControllerTest, AnErrorReplyIsAHardErrorWithItsMeaning) {
   GrblEmulatorOptions faulty;
-  faulty.faults.error_at_line = 2;
+  faulty.faults.error_at_line = kFirstMove;
   faulty.faults.error_code = 20;
   Rig rig(faulty);
   rig.controller.Connect();
@@ -161,7 +201,7 @@ TEST(GrblControllerTest, AnErrorReplyIsAHardErrorWithItsMeaning) {
 TEST(GrblControllerTest, AnAlarmDuringAMoveIsAHardError) {
   GrblEmulatorOptions faulty;
   faulty.move_seconds = 0.02;
-  faulty.faults.alarm_at_line = 2;
+  faulty.faults.alarm_at_line = kFirstMove;
   faulty.faults.alarm_code = 1;
   Rig rig(faulty);
   rig.controller.Connect();
@@ -173,7 +213,7 @@ TEST(GrblControllerTest, AnAlarmDuringAMoveIsAHardError) {
 
 TEST(GrblControllerTest, ADisconnectIsAHardError) {
   GrblEmulatorOptions faulty;
-  faulty.faults.disconnect_at_line = 2;
+  faulty.faults.disconnect_at_line = kFirstMove;
   Rig rig(faulty);
   rig.controller.Connect();
   const DeviceError e = Thrown([&] { rig.controller.MoveTo({1.0, 0.0, 0.0}); });

@@ -162,7 +162,8 @@ void GrblEmulator::SoftReset() {
   ++resets_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const bool moving = !motions_.empty() || homing_;
+    // GRBL keeps the position when reset in a completed feed hold.
+    const bool moving = (!motions_.empty() && !held_) || homing_;
     motions_.clear();
     held_ = homing_ = ok_when_done_ = false;
     absolute_ = true;
@@ -237,8 +238,15 @@ void GrblEmulator::HandleLine(const std::string& line) {
     motions_.push_back(home);
     ok_when_done_ = number != f.drop_ok_at_line;
     return;  // `ok` when the cycle ends
+  } else if (line == "$$") {
+    // The settings; only the steps per unit are emulated.
+    const std::array<double, 3>& s = options_.steps_per_unit;
+    char text[128];
+    std::snprintf(text, sizeof(text), "$100=%.3f\r\n$101=%.3f\r\n$102=%.3f\r\n",
+                  s[0], s[1], s[2]);
+    Send(text);
   } else if (!line.empty() && line[0] == '$') {
-    reply = "ok";  // settings queries: nothing to emulate
+    reply = "ok";  // other settings: nothing to emulate
   } else if (!line.empty()) {
     HandleMove(line, number, &reply);
   }
@@ -275,6 +283,8 @@ void GrblEmulator::HandleMove(const std::string& line, int number,
     } else if (letter >= 'X' && letter <= 'Z') {
       const int k = letter - 'X';
       target[k] = absolute_ ? value : target[k] + value;
+      const double steps = options_.steps_per_unit[k];
+      if (steps > 0) target[k] = std::round(target[k] * steps) / steps;
       moves = true;
     } else if (letter != 'F') {
       *reply = "error:20";

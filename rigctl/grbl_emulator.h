@@ -1,7 +1,8 @@
 // A GRBL 1.1 emulator on a pseudo-terminal, for tests and `ento3d acquire
 // --simulate`: banner, `?` status reports, `ok`/error:N, $X/$H, absolute and
-// relative G0/G1 moves that take time, feed hold `!`, resume `~`, soft reset
-// 0x18 (an alarm when it interrupts a move), and injected faults.
+// relative G0/G1 moves that take time and end on whole steps, `$$`, feed
+// hold `!`, resume `~`, soft reset 0x18 (an alarm when it interrupts a move
+// that is not held), and injected faults.
 #pragma once
 
 #include <array>
@@ -39,6 +40,10 @@ struct GrblEmulatorOptions {
   // axis travel (tiny in tests, realistic for demos).
   double move_seconds = 0.005;
   double seconds_per_unit = 0.0;
+  // GRBL's $100-$102, steps per unit of X, Y, Z (GRBL's default is 250):
+  // targets are rounded to whole steps, as GRBL's planner does, so the
+  // motors stop up to half a step from them; `$$` reports these.
+  std::array<double, 3> steps_per_unit = {250.0, 250.0, 250.0};
   // Start (and come back from a reset) in alarm, as a board with homing
   // enabled ($22=1) does: $H or $X unlocks.
   bool start_in_alarm = true;

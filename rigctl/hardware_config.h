@@ -13,6 +13,7 @@
 //       reply_timeout_ms: 2000
 //       move_timeout_s: 120
 //       poll_interval_ms: 50
+//       position_tolerance: 0.002    # or half a step, when more
 //     camera: {model: "", port: "", iso: "", shutter: "", aperture: "",
 //              image_format: "", delete_from_card: true}
 //     run: {max_retries: 3, retry_wait_ms: 1000, settle_ms: 300}

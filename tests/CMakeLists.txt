@@ -26,9 +26,12 @@ ento3d_add_cli_test(run_resume SOURCES run_resume_test.cc LABELS pipeline)
 # `ento3d refine` with the real colmap on a tiny synthetic specimen.
 ento3d_add_cli_test(refine_end_to_end SOURCES refine_end_to_end_test.cc
                     LIBS ento3d_colmap_bridge ento3d_synth LABELS pipeline)
-# `ento3d acquire --simulate` (GRBL emulator, rendered camera) feeding `ento3d stack`.
+# `ento3d acquire --simulate` (GRBL emulator, rendered camera) feeding `ento3d stack`;
+# the rendered camera itself is linked in to check what it renders from.
 ento3d_add_cli_test(acquire_simulated SOURCES acquire_simulated_test.cc
-                    LIBS nlohmann_json::nlohmann_json LABELS pipeline)
+                    ${PROJECT_SOURCE_DIR}/cli/simulated_camera.cc
+                    LIBS nlohmann_json::nlohmann_json ento3d_synth ento3d_rigctl
+                    LABELS pipeline)
 # A collection through a real single-node Slurm (scripts/test starts one).
 ento3d_add_cli_test(batch_slurm SOURCES batch_slurm_test.cc
                     LABELS "pipeline;slurm")

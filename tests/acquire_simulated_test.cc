@@ -1,6 +1,6 @@
 // `ento3d acquire --simulate` on a small plan (3 tilts x 4 pans x 3 slices
 // at 320x240): the GRBL emulator on a pty, the rendered camera, and a folder
-// that `ento3d stack` turns into one image per view.
+// that `ento3d stack` turns into one image per view and `ento3d mask` masks.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli/simulated_camera.h"
 #include "core/atomic_file.h"
 #include "core/rig_config_io.h"
 #include "core/test_util.h"
@@ -132,6 +133,30 @@ TEST(AcquireSimulatedTest, WritesAFolderThatStacks) {
   const cv::Mat fused = cv::imread((killed / "images" / "t1_p00.png").string());
   EXPECT_EQ(fused.cols, 320);
   EXPECT_EQ(fused.rows, 240);
+  const testing::CliResult mask = RunEnto3d({"mask", killed.string()});
+  ASSERT_EQ(mask.exit_code, 0) << mask.err;
+  EXPECT_EQ(CountFiles(killed / "masks", ".png"), 12u) << mask.out;
+}
+
+// The camera renders from the position it is given (the motors' report),
+// whatever shot it is named for.
+TEST(AcquireSimulatedTest, TheCameraRendersFromTheGivenPosition) {
+  const fs::path dir = testing::FreshTempDir("acquire_simulated_camera");
+  std::unique_ptr<StillCamera> camera =
+      cli::MakeSimulatedCamera(SmallRig(), {});
+  const RigPosition planned{0.0, 90.0, 7.5};  // t1_p01_s01
+  const RigPosition elsewhere{0.0, 180.0, 7.5};
+  ASSERT_EQ(camera->Capture({dir, "planned", planned}), "planned.png");
+  camera->Capture({dir, "elsewhere", elsewhere});
+  camera->Capture({dir, "again", planned});
+  const auto bytes = [&](const char* name) {
+    return ReadFileToString(dir / (std::string(name) + ".png"));
+  };
+  EXPECT_EQ(bytes("again"), bytes("planned"));  // same pose, same file
+  const cv::Mat a = cv::imread((dir / "planned.png").string());
+  const cv::Mat b = cv::imread((dir / "elsewhere.png").string());
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / a.total(), 1.0);
 }
 
 TEST(AcquireSimulatedTest, RealHardwareProblemsAreOneLine) {
