@@ -364,9 +364,16 @@ int main(int argc, char** argv) {
       inputs.emplace_back("densify", ReadPlyPointCloud(fused));
     for (const auto& [name, cloud] : inputs) {
       std::vector<Result> results;
-      for (const std::string& method : args.methods)
-        results.push_back(RunMethod(cloud, method, truth, args,
-                                    args.out / (name + "_" + method)));
+      for (const std::string& method : args.methods) {
+        try {  // a failed method is a row of the report, not the end of it
+          results.push_back(RunMethod(cloud, method, truth, args,
+                                      args.out / (name + "_" + method)));
+        } catch (const Error& e) {
+          std::printf("\ninput %s, method %s: FAILED: %s\n", name.c_str(),
+                      method.c_str(), e.what());
+        }
+      }
+      if (results.empty()) continue;
       PrintTable(name, results, truth, args);
       std::fflush(stdout);
       WritePicture(name, results, truth, args.out);

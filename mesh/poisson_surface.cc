@@ -9,13 +9,16 @@
 #include <CGAL/make_surface_mesh.h>
 #include <CGAL/version.h>
 
+#include <cctype>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 
 #include "core/error.h"
+#include "core/logging.h"
 #include "mesh/internal/cgal_mesh.h"
 #include "mesh/surface.h"
 
@@ -62,8 +65,6 @@ TriangleMesh PoissonSurface(const PointCloud& cloud,
       std::sqrt(CGAL::to_double(function.bounding_sphere().squared_radius()));
   const double sphere_radius = 5.0 * radius;
   const double dichotomy_error = options.poisson_distance * spacing / 1000.0;
-  MesherTriangulation triangulation;
-  Complex complex(triangulation);
   ImplicitSurface surface(
       function, Kernel::Sphere_3(inner_point, sphere_radius * sphere_radius),
       dichotomy_error / sphere_radius);
@@ -72,9 +73,34 @@ TriangleMesh PoissonSurface(const PointCloud& cloud,
       options.poisson_distance * spacing);
   // The mesher seeds its initial points from CGAL's default generator, which
   // is seeded from the clock: fix it so the same cloud gives the same mesh.
-  CGAL::get_default_random() = CGAL::Random(0);
-  CGAL::make_surface_mesh(complex, surface, criteria,
-                          CGAL::Manifold_with_boundary_tag());
+  // On dense clouds with thin parts a refinement point can land on an
+  // existing vertex (inexact constructions) and the mesher stops ("already
+  // inserted on surface"); another seed starts from other points. Seen on
+  // the synthetic specimen's true-depth cloud at 1600 px (765 k points),
+  // where seeds 0 and 1 both failed.
+  constexpr int kSeeds = 3;
+  MesherTriangulation triangulation;
+  Complex complex(triangulation);
+  for (int seed = 0;; ++seed) {
+    try {
+      CGAL::get_default_random() = CGAL::Random(seed);
+      CGAL::make_surface_mesh(complex, surface, criteria,
+                              CGAL::Manifold_with_boundary_tag());
+      break;
+    } catch (const CGAL::Failure_exception& e) {
+      std::string why = e.message();  // ends with a newline
+      while (!why.empty() &&
+             std::isspace(static_cast<unsigned char>(why.back())))
+        why.pop_back();
+      Require(seed + 1 < kSeeds, "Poisson reconstruction of ", cloud.size(),
+              " points: CGAL's surface mesher failed with ", kSeeds, " seeds (",
+              why, "); try a larger --voxel or --method advancing-front");
+      LogWarning("Poisson surface: CGAL's mesher failed with seed ", seed, " (",
+                 why, "); trying seed ", seed + 1);
+      complex.clear();
+      triangulation.clear();
+    }
+  }
   Require(triangulation.number_of_vertices() > 0, "Poisson reconstruction of ",
           cloud.size(),
           " points produced no surface: check the normals' orientation");
