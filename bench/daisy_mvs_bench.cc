@@ -10,7 +10,8 @@
 //   [--no-strict] [--ncc-radius PX] [--ncc-search PX] [--ncc-margin PX]
 //   [--no-fill] [--no-hmask] [--shading-sigma S] [--refine-steps N]
 //   [--carve VIEWS] [--carve-misses K] [--consistency-px PX]
-//   [--min-consistent PAIRS] [--ratio R]
+//   [--min-consistent PAIRS] [--ratio R] [--thin RADII] [--cross-view N]
+//   [--cross-view-px PX] [--cross-view-views N] [--no-average]
 //   [--truth-check]
 // Also per-view depth errors per part against truth/depth (signed: a bias
 // shows there first). --truth-check adds two checks of the render itself:
@@ -314,6 +315,16 @@ int main(int argc, char** argv) {
       options.consistency_ground_px = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--min-consistent") && i + 1 < argc)
       options.min_consistent_pairs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--thin") && i + 1 < argc)
+      options.thin_part_max_half_width = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-view") && i + 1 < argc)
+      options.cross_view_min_views = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-view-px") && i + 1 < argc)
+      options.cross_view_ground_px = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-view-views") && i + 1 < argc)
+      options.cross_view_neighbours = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-average"))
+      options.cross_view_average = false;
     else if (!std::strcmp(argv[i], "--ratio") && i + 1 < argc)
       options.ratio_threshold = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--carve") && i + 1 < argc)

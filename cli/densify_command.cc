@@ -201,6 +201,11 @@ void AddDensifyCommand(CLI::App& app) {
   cmd->add_option("--ncc-margin-px", m.ncc_silhouette_margin_px,
                   "Pixels at the mask's edge left out of refinement windows")
       ->capture_default_str();
+  cmd->add_option("--thin-parts", m.thin_part_max_half_width,
+                  "Move unrefined depths on parts at most this many DAISY "
+                  "radii wide either side of their centre line from the "
+                  "part's axis to its round surface (0 = off)")
+      ->capture_default_str();
   cmd->add_option("--carve-views", m.search_carving_views,
                   "Views about 90 degrees away whose masks bound the depth "
                   "search (the visual hull; 0 = the whole sphere)")
@@ -212,11 +217,19 @@ void AddDensifyCommand(CLI::App& app) {
                 "Compare all descriptor histograms, also those on the "
                 "background around thin parts");
   cmd->add_option("--cross-view", m.cross_view_min_views,
-                  "Neighbour depth maps that must confirm a depth (0 = off)")
+                  "Depth maps of other views that must confirm a depth (0 = "
+                  "keep every depth)")
       ->capture_default_str();
   cmd->add_option("--cross-view-px", m.cross_view_ground_px,
                   "Cross-view agreement tolerance, in ground pixels")
       ->capture_default_str();
+  cmd->add_option("--cross-view-views", m.cross_view_neighbours,
+                  "Views whose depth maps confirm and average each view's (0 "
+                  "= the views it was matched with)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-cross-view-average", m.cross_view_average,
+                "Keep each view's own depths instead of averaging them with "
+                "the agreeing depths of other views");
   cmd->add_option(
          "--mask-misses", m.allowed_mask_misses,
          "Views whose mask a point may fall outside (0 = strict carving)")

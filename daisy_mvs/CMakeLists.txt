@@ -12,6 +12,7 @@ add_library(ento3d_daisy_mvs
   mvs_options.cc
   mvs_view.cc
   photometric_refinement.cc
+  thin_part_depth.cc
   view_depth.cc
   view_depth_store.cc
 )
@@ -26,3 +27,5 @@ ento3d_add_test(daisy_mvs daisy_descriptor SOURCES daisy_descriptor_test.cc LIBS
 ento3d_add_test(daisy_mvs descriptor_distance SOURCES descriptor_distance_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs depth_consistency SOURCES depth_consistency_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs thin_part_depth SOURCES thin_part_depth_test.cc LIBS ento3d_daisy_mvs)

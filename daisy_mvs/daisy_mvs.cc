@@ -20,6 +20,7 @@
 #include "daisy_mvs/epipolar_matcher.h"
 #include "daisy_mvs/image_preparation.h"
 #include "daisy_mvs/photometric_refinement.h"
+#include "daisy_mvs/thin_part_depth.h"
 
 namespace ento3d {
 namespace {
@@ -219,8 +220,9 @@ std::string DaisyMvsSummary::Report() const {
       << removed_by_masks << " removed by the masks)\n"
       << "  pair depths: " << accepted_pair_depths << " of " << matched_pixels
       << " pixels unambiguous; " << consistent_depths << " consistent ("
-      << photometrically_refined << " refined by NCC); "
-      << descriptor_comparisons << " descriptor comparisons (" << carved_samples
+      << photometrically_refined << " refined by NCC, " << thin_part_depths
+      << " moved to a thin part's surface); " << descriptor_comparisons
+      << " descriptor comparisons (" << carved_samples
       << " samples outside the hull skipped); " << removed_by_cross_view
       << " removed by cross-view consistency\n"
       << "  DAISY radius: " << daisy_radius << " px; " << matched_views
@@ -376,9 +378,19 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       const auto t_ncc = std::chrono::steady_clock::now();
       std::vector<const MvsView*> neighbour_views;
       for (int j : neighbours) neighbour_views.push_back(&views[j]);
+      const cv::Mat matched = vd.depth.clone();
       const PhotometricRefinementStats ncc =
           RefineDepthsPhotometrically(views[i], neighbour_views, options, &vd);
       summary.photometrically_refined += ncc.refined;
+      // NCC-refined depths stay: moving them too measured worse (median
+      // accuracy 0.644 against 0.642 gpx at 1600 px).
+      const cv::Mat refined = vd.depth != matched;
+      summary.thin_part_depths +=
+          MoveThinPartDepthsToTheSurface(
+              views[i],
+              options.thin_part_max_half_width * resolved.daisy.radius, refined,
+              &vd)
+              .corrected;
       summary.seconds_refinement += Seconds(t_ncc);
     }
     if (run.store != nullptr) run.store->Save(views[i].name, key, vd);
@@ -395,6 +407,18 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
   }
   {
     const auto t = std::chrono::steady_clock::now();
+    // More views than matched each one can confirm and average its depths.
+    if (options.cross_view_neighbours > 0) {
+      for (int i = 0; i < static_cast<int>(views.size()); ++i) {
+        if (view_neighbours[i].empty()) continue;
+        view_neighbours[i].clear();
+        for (int j : SelectNeighbours(views, i, summary.sphere,
+                                      options.cross_view_neighbours,
+                                      options.min_triangulation_angle_deg,
+                                      options.max_triangulation_angle_deg))
+          if (usable[j]) view_neighbours[i].push_back(j);
+      }
+    }
     const CrossViewConsistencyStats stats = FilterByCrossViewConsistency(
         views, view_neighbours, options, &result.depths);
     summary.removed_by_cross_view = stats.removed;

@@ -29,6 +29,7 @@ struct DaisyMvsSummary {
   long carved_samples = 0;           // outside the hull (search_carving_views)
   long consistent_depths = 0;        // passed the consistency test
   long photometrically_refined = 0;  // then moved by NCC refinement
+  long thin_part_depths = 0;         // or moved to a thin part's surface (tube)
   long removed_by_cross_view = 0;    // then failed the cross-view test
   long fused_points = 0;
   long removed_by_masks = 0;

@@ -104,8 +104,16 @@ SphereScene MakeScene(int pans, bool render = true) {
   SphereScene scene;
   for (const RigView& v : rig.views()) {
     cv::Mat depth;
-    scene.views.push_back(
-        RenderView(rig.MakeCamera(), rig.CamFromWorld(v), v.name, &depth));
+    if (render) {
+      scene.views.push_back(
+          RenderView(rig.MakeCamera(), rig.CamFromWorld(v), v.name, &depth));
+    } else {
+      MvsView view;
+      view.name = v.name;
+      view.camera = rig.MakeCamera();
+      view.cam_from_world = rig.CamFromWorld(v);
+      scene.views.push_back(view);
+    }
     scene.views.back().image_id = v.index + 1;
     scene.true_depths.push_back(depth);
   }

@@ -1,5 +1,6 @@
 #include "daisy_mvs/depth_consistency.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ento3d {
@@ -14,6 +15,31 @@ float LookUpDepth(const ViewDepth& vd, const Eigen::Vector2d& xy) {
   return vd.depth.at<float>(r, c);
 }
 
+// The depth of view `vd` at image position `xy`, interpolated bilinearly
+// between the four map pixels around it when all have depths within
+// `spread` of each other (one surface), else the nearest pixel's.
+float InterpolateDepth(const ViewDepth& vd, const Eigen::Vector2d& xy,
+                       double spread) {
+  const double u = (xy.x() - 0.5) / vd.stride, v = (xy.y() - 0.5) / vd.stride;
+  const int cols = vd.depth.cols, rows = vd.depth.rows;
+  // Within half a map pixel of the border the border pixels' values hold.
+  if (!(u > -0.5 && v > -0.5 && u < cols - 0.5 && v < rows - 0.5)) return 0.0f;
+  if (cols < 2 || rows < 2) return LookUpDepth(vd, xy);
+  const int c = std::clamp(static_cast<int>(std::floor(u)), 0, cols - 2);
+  const int r = std::clamp(static_cast<int>(std::floor(v)), 0, rows - 2);
+  const double fu = std::clamp(u - c, 0.0, 1.0),
+               fv = std::clamp(v - r, 0.0, 1.0);
+  const float d00 = vd.depth.at<float>(r, c),
+              d01 = vd.depth.at<float>(r, c + 1),
+              d10 = vd.depth.at<float>(r + 1, c),
+              d11 = vd.depth.at<float>(r + 1, c + 1);
+  const float lo = std::min(std::min(d00, d01), std::min(d10, d11));
+  const float hi = std::max(std::max(d00, d01), std::max(d10, d11));
+  if (lo <= 0 || hi - lo > spread) return LookUpDepth(vd, xy);
+  return static_cast<float>((1 - fv) * ((1 - fu) * d00 + fu * d01) +
+                            fv * ((1 - fu) * d10 + fu * d11));
+}
+
 }  // namespace
 
 CrossViewConsistencyStats FilterByCrossViewConsistency(
@@ -21,7 +47,8 @@ CrossViewConsistencyStats FilterByCrossViewConsistency(
     const std::vector<std::vector<int>>& candidates,
     const DaisyMvsOptions& options, std::vector<ViewDepth>* depths) {
   CrossViewConsistencyStats stats;
-  if (options.cross_view_min_views <= 0) return stats;
+  if (options.cross_view_min_views <= 0 && !options.cross_view_average)
+    return stats;
   const std::vector<ViewDepth>& input = *depths;
   std::vector<cv::Mat> filtered(views.size()),
       filtered_confidence(views.size());
@@ -51,10 +78,10 @@ CrossViewConsistencyStats FilterByCrossViewConsistency(
           const Eigen::Vector3d in_j = views[j].cam_from_world * world;
           Eigen::Vector2d xy;
           if (!views[j].camera.Project(in_j, &xy)) continue;
-          const float dj = LookUpDepth(other, xy);
-          if (dj <= 0) continue;
           const double tolerance = options.cross_view_ground_px /
                                    views[j].camera.MeanFocalLength() * in_j.z();
+          const float dj = InterpolateDepth(other, xy, tolerance);
+          if (dj <= 0) continue;
           if (std::abs(dj - in_j.z()) > tolerance) continue;
           ++agree;
           // The other view's point, expressed as a depth of this view: its

@@ -1,9 +1,11 @@
 // Cross-view consistency of depth maps (beyond the paper's per-pair test):
-// a depth of one view is kept only when the depth maps of enough other views
-// agree with it where its point projects, which removes the silhouette
-// fattening and the repeated-texture matches that a single reference's
-// pairs agree on by chance. Agreeing depths are averaged, in the reference
-// view's depth, which also lowers the noise.
+// each depth of a view is compared with the depth maps of other views where
+// its point projects (interpolated between their pixels on one surface).
+// The agreeing depths are averaged, in the reference view's depth: each
+// view's map is matched from only a few pairs, and the average over a dozen
+// views is what lowers the noise. Optionally a depth without enough agreeing
+// views is removed, which also removes silhouette fattening and the
+// repeated-texture matches that a single reference's pairs agree on by chance.
 #pragma once
 
 #include <vector>
@@ -19,10 +21,11 @@ struct CrossViewConsistencyStats {
   long removed = 0;  // depths without enough confirming views
 };
 
-// `candidates[i]` lists the views whose depth maps are checked for view i
-// (its neighbours). Uses options.cross_view_*. Depth (and confidence) maps
-// are filtered in place; empty ones are skipped. All views are tested
-// against the unfiltered maps.
+// `candidates[i]` lists the views whose depth maps are checked for view i.
+// Uses options.cross_view_*: nothing is done when cross_view_min_views is 0
+// and cross_view_average is off. Depth (and confidence) maps are averaged
+// and filtered in place; empty ones are skipped. All views are compared
+// with the maps as they were before the call.
 CrossViewConsistencyStats FilterByCrossViewConsistency(
     const std::vector<MvsView>& views,
     const std::vector<std::vector<int>>& candidates,

@@ -37,7 +37,8 @@ std::string DaisyMvsOptions::MatchingFingerprint() const {
       << " hmask " << mask_descriptor_histograms << " fill " << fill_background
       << " ncc " << ncc_window_radius << " " << ncc_silhouette_margin_px << " "
       << ncc_search_ground_px << " " << ncc_step_ground_px << " carve "
-      << search_carving_views << " " << search_carving_misses;
+      << search_carving_views << " " << search_carving_misses << " thin "
+      << thin_part_max_half_width;
   return out.str();
 }
 
@@ -71,6 +72,10 @@ bool DaisyMvsOptions::Check(std::string* error) const {
     return fail(
         StrCat("ncc_silhouette_margin_px = ", ncc_silhouette_margin_px,
                ". Violated constraint: 0 <= ncc_silhouette_margin_px <= 8"));
+  if (!(thin_part_max_half_width >= 0 && thin_part_max_half_width <= 4))
+    return fail(StrCat("thin_part_max_half_width = ", thin_part_max_half_width,
+                       ". Violated constraint: 0 <= thin_part_max_half_width "
+                       "<= 4"));
   if (ncc_window_radius < 0 || ncc_window_radius > 15)
     return fail(StrCat("ncc_window_radius = ", ncc_window_radius,
                        ". Violated constraint: 0 <= ncc_window_radius <= 15"));
@@ -100,10 +105,15 @@ bool DaisyMvsOptions::Check(std::string* error) const {
         "min_consistent_pairs = ", min_consistent_pairs,
         ". Violated constraint: 1 <= min_consistent_pairs <= num_neighbours"));
   }
-  if (cross_view_min_views < 0 || cross_view_min_views > num_neighbours) {
-    return fail(StrCat(
-        "cross_view_min_views = ", cross_view_min_views,
-        ". Violated constraint: 0 <= cross_view_min_views <= num_neighbours"));
+  if (cross_view_neighbours < 0)
+    return fail(StrCat("cross_view_neighbours = ", cross_view_neighbours,
+                       ". Violated constraint: cross_view_neighbours >= 0"));
+  const int cross_views =
+      cross_view_neighbours > 0 ? cross_view_neighbours : num_neighbours;
+  if (cross_view_min_views < 0 || cross_view_min_views > cross_views) {
+    return fail(StrCat("cross_view_min_views = ", cross_view_min_views,
+                       ". Violated constraint: 0 <= cross_view_min_views <= ",
+                       cross_views, " (the views compared)"));
   }
   if (!(cross_view_ground_px > 0))
     return fail("cross_view_ground_px: must be > 0");

@@ -70,6 +70,15 @@ struct DaisyMvsOptions {
   double ncc_search_ground_px = 6.0;
   double ncc_step_ground_px = 0.25;
 
+  // Depths the photometric refinement left unchanged, on parts at most this
+  // many DAISY radii wide on either side of their centre line in the mask
+  // (legs, antennae), move from the part's axis, where silhouette matching
+  // puts them, to its surface modelled as a round tube (thin_part_depth.h;
+  // 0 = off). At 1600 px (daisy_mvs_bench, stride 2) the legs' per-view
+  // depth bias went from +1.79 to +0.06 ground px and their median accuracy
+  // from 1.11 to 0.92 (0.8 radii: +0.89 and 1.00; 1.6: the same as 1.2).
+  double thin_part_max_half_width = 1.2;
+
   // Compare only the descriptor histograms whose grid point lies inside the
   // reference view's mask (Tola et al. mask the descriptor at occlusions):
   // around a leg or antenna the background's histograms would otherwise
@@ -104,15 +113,22 @@ struct DaisyMvsOptions {
   // (the three other pairs all agree).
   int min_consistent_pairs = 2;
 
-  // Cross-view consistency: a depth is kept when the depth maps of at least
-  // this many of the view's neighbours agree with it where its point
-  // projects (0 = off), to this many ground pixels; the agreeing depths are
-  // averaged when cross_view_average is set.
-  // Off by default: at 1 ground pixel it removed a third of the depths of
-  // the synthetic specimen for a 0.2 px gain in median accuracy.
+  // Cross-view consistency and averaging (depth_consistency.h): the depth
+  // maps of cross_view_neighbours views (0: the views matched with) are
+  // read where each depth's point projects (interpolated), those within
+  // cross_view_ground_px ground pixels agree, and a depth is averaged with
+  // the agreeing ones when cross_view_average is set; it is removed when
+  // fewer than cross_view_min_views agree (0 = never).
+  // Averaging alone, with 12 views and 3 px, brought the median accuracy on
+  // the synthetic specimen at 1600 px (daisy_mvs_bench, stride 2) from 0.627
+  // to 0.474 ground px (nearest-pixel look-ups, 2 px, the 4 matched views:
+  // 0.560), completeness at 2 px 0.920 to 0.915, F 0.894 to 0.906.
+  // Removal stays off: at 1 ground pixel it removed a third of the depths
+  // for a 0.2 px gain in median accuracy.
   int cross_view_min_views = 0;
-  double cross_view_ground_px = 1.0;
+  double cross_view_ground_px = 3.0;
   bool cross_view_average = true;
+  int cross_view_neighbours = 12;
 
   // Masks are dilated by this many pixels before matching and filtering, so
   // that thin parts at a mask's edge survive.

@@ -1,0 +1,33 @@
+// Depths of parts thinner than the matching windows (legs, antennae). A
+// DAISY window wider than a leg sees mostly the leg's silhouette, and a
+// silhouette moves with the part's axis, not with its surface: the matched
+// depth lies on the axis, up to the part's radius behind the surface that
+// the pixel sees, and the photometric refinement cannot move it (too few
+// window pixels away from the silhouette). Modelled as a round tube whose
+// radius is the mask's local half-width, the surface a pixel sees lies
+// sqrt(R^2 - x^2) pixel footprints in front of the axis, x being the pixel's
+// distance from the part's centre line.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "daisy_mvs/mvs_view.h"
+#include "daisy_mvs/view_depth.h"
+
+namespace ento3d {
+
+struct ThinPartStats {
+  long corrected = 0;  // depths moved to the tube's surface
+};
+
+// Moves each depth of `view_depth` (the strided map of `view`) whose pixel
+// lies on a part of `view.mask` at most `max_half_width_px` pixels wide on
+// either side of its centre line to the modelled tube surface, where `keep`
+// (same size as the depth map, CV_8U; may be empty) is zero. Does nothing
+// when max_half_width_px <= 0 or the view has no mask.
+ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
+                                             double max_half_width_px,
+                                             const cv::Mat& keep,
+                                             ViewDepth* view_depth);
+
+}  // namespace ento3d
