@@ -65,6 +65,16 @@ fs::path RequireFolder(const fs::path& path, const std::string& what) {
   return path;
 }
 
+// Estimated poses: a COLMAP model folder (what `ento3d refine` and
+// `ento3d sfm` write) as it is, else a poses.json or a folder holding one.
+Reconstruction ReadEstimatedPoses(const std::string& given) {
+  fs::path path(given);
+  std::error_code ec;
+  if (IsModelFolder(path)) return ReadModel(path);
+  if (fs::is_directory(path, ec)) path /= "poses.json";
+  return ReadPosesJson(RequireFile(path, "the estimated poses"));
+}
+
 // Options shared by the cloud and mesh subcommands.
 struct SurfaceArgs {
   std::string input;           // the cloud or mesh .ply
@@ -75,6 +85,10 @@ struct SurfaceArgs {
   uint64_t seed = SurfaceSamplingOptions{}.seed;
   bool no_parts = false;  // cloud only: skip the per-part rows
   std::string json;       // write the JSON here
+  // Poses the input was reconstructed from: the input is moved by the Sim3
+  // that aligns their camera centres onto the true ones (the refinement's
+  // gauge) before scoring.
+  std::string align_poses;
 };
 
 void AddSurfaceOptions(CLI::App* cmd, SurfaceArgs* args, const char* what) {
@@ -94,6 +108,31 @@ void AddSurfaceOptions(CLI::App* cmd, SurfaceArgs* args, const char* what) {
   cmd->add_option("--seed", args->seed, "Seed of the surface sampling")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "Also write the metrics as JSON here");
+  cmd->add_option("--align-poses", args->align_poses,
+                  "Poses the input was made from (a COLMAP model or "
+                  "poses.json): move it by the similarity that aligns their "
+                  "camera centres onto the true ones first");
+}
+
+// The similarity from the frame of `args.align_poses` onto the truth's
+// (identity without it), printed.
+Sim3 TruthFromInput(const SurfaceArgs& args, const TruthPaths& truth) {
+  if (args.align_poses.empty()) return Sim3();
+  PoseMetricsOptions options;
+  options.align = true;
+  const PoseMetrics metrics = EvaluatePoses(
+      ReadEstimatedPoses(args.align_poses),
+      ReadPosesJson(RequireFile(truth.dir / "poses.json",
+                                "--align-poses needs the true poses")),
+      {}, options);
+  const Sim3& sim = metrics.truth_from_estimate;
+  std::printf(
+      "aligned by the poses in %s: scale %.6f, rotation %.4f deg, "
+      "translation %.4f mm (centres then %.4f mm rms off)\n",
+      args.align_poses.c_str(), sim.scale,
+      RotationDistanceDeg(sim.rotation, Eigen::Quaterniond::Identity()),
+      sim.translation.norm(), metrics.centre_mm.rms);
+  return sim;
 }
 
 // The thresholds in mm: --tau-mm as given, --tau-px times the ground pixel.
@@ -125,7 +164,12 @@ void RunCloud(const SurfaceArgs& args) {
   const TruthPaths truth = ResolveTruth(args.truth);
   const TriangleMesh true_mesh =
       ReadPlyMesh(RequireFile(truth.mesh, "the true mesh"));
-  const PointCloud cloud = ReadPlyPointCloud(args.input);
+  PointCloud cloud = ReadPlyPointCloud(args.input);
+  const Sim3 truth_from_input = TruthFromInput(args, truth);
+  for (Eigen::Vector3f& p : cloud.points)
+    p = (truth_from_input * p.cast<double>()).cast<float>();
+  for (Eigen::Vector3f& n : cloud.normals)
+    n = (truth_from_input.rotation * n.cast<double>()).cast<float>();
   CloudMetricsOptions options;
   options.thresholds_mm = ThresholdsMm(args, truth, true_mesh);
   options.sampling.samples_per_mm2 = args.samples_per_mm2;
@@ -141,9 +185,14 @@ void RunMesh(const SurfaceArgs& args) {
   const TruthPaths truth = ResolveTruth(args.truth);
   const TriangleMesh true_mesh =
       ReadPlyMesh(RequireFile(truth.mesh, "the true mesh"));
-  const TriangleMesh mesh = ReadPlyMesh(args.input);
+  TriangleMesh mesh = ReadPlyMesh(args.input);
   Require<FormatError>(!mesh.faces.empty(), args.input,
                        ": has no faces (for a point cloud use `eval cloud`)");
+  const Sim3 truth_from_input = TruthFromInput(args, truth);
+  for (Eigen::Vector3f& v : mesh.vertices)
+    v = (truth_from_input * v.cast<double>()).cast<float>();
+  for (Eigen::Vector3f& n : mesh.normals)
+    n = (truth_from_input.rotation * n.cast<double>()).cast<float>();
   MeshMetricsOptions options;
   options.thresholds_mm = ThresholdsMm(args, truth, true_mesh);
   options.sampling.samples_per_mm2 = args.samples_per_mm2;
@@ -165,18 +214,8 @@ struct PosesArgs {
 
 void RunPoses(const PosesArgs& args) {
   const TruthPaths truth = ResolveTruth(args.truth);
-  fs::path estimate_path(args.estimate);
   std::error_code ec;
-  // A COLMAP model folder (what `ento3d refine` and `ento3d sfm` write) is
-  // read as it is; any other folder must hold a poses.json.
-  const bool is_model = IsModelFolder(estimate_path);
-  if (!is_model && fs::is_directory(estimate_path, ec)) {
-    estimate_path /= "poses.json";
-  }
-  const Reconstruction estimate =
-      is_model
-          ? ReadModel(estimate_path)
-          : ReadPosesJson(RequireFile(estimate_path, "the estimated poses"));
+  const Reconstruction estimate = ReadEstimatedPoses(args.estimate);
   const fs::path truth_poses = RequireFile(
       truth.dir / "poses.json", "the true poses from `ento3d synth`");
   const Reconstruction true_poses = ReadPosesJson(truth_poses);
@@ -195,8 +234,8 @@ void RunPoses(const PosesArgs& args) {
   const PoseMetrics metrics =
       EvaluatePoses(estimate, true_poses, points, options);
   std::fputs(PoseMetricsTable(metrics, args.per_image).c_str(), stdout);
-  WriteJson(args.json, PoseMetricsJson(metrics, estimate_path.string(),
-                                       truth_poses.string()));
+  WriteJson(args.json,
+            PoseMetricsJson(metrics, args.estimate, truth_poses.string()));
 }
 
 struct FolderArgs {
