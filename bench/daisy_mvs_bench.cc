@@ -12,11 +12,12 @@
 //   [--carve VIEWS] [--carve-misses K] [--consistency-px PX]
 //   [--min-consistent PAIRS] [--ratio R] [--thin RADII] [--cross-view N]
 //   [--cross-view-px PX] [--cross-view-views N] [--no-average]
-//   [--truth-check]
+//   [--truth-check] [--truth-only]
 // Also per-view depth errors per part against truth/depth (signed: a bias
 // shows there first). --truth-check adds two checks of the render itself:
 // that the true depth maps agree across views, and where single-pixel
-// photo-consistency is best along the true rays.
+// photo-consistency is best along the true rays; --truth-only runs only
+// those checks.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -289,7 +290,7 @@ int main(int argc, char** argv) {
   int runs = 1;
   bool strict = true;
   int radius = 0;  // 0: the paper's 15 px scaled to the image width
-  bool truth_check = false;
+  bool truth_check = false, truth_only = false;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--stride") && i + 1 < argc)
       options.stride = std::atoi(argv[++i]);
@@ -335,6 +336,8 @@ int main(int argc, char** argv) {
       strict = false;
     else if (!std::strcmp(argv[i], "--truth-check"))
       truth_check = true;
+    else if (!std::strcmp(argv[i], "--truth-only"))
+      truth_only = true;
   }
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
@@ -348,6 +351,12 @@ int main(int argc, char** argv) {
     const double ground_px_mm =
         GroundPixelMm(ReadPosesJson(folder / "truth" / "poses.json"),
                       BoundingBoxCentre(mesh));
+    if (truth_only) {  // the render's own checks, without matching
+      const BoundingSphere sphere = SphereFromCameras(views, 0.25);
+      TruthGeometryCheck(folder, views, sphere);
+      TruthPixelCheck(folder, views, sphere);
+      return 0;
+    }
     std::vector<double> seconds;
     DaisyMvsResult tolerant;
     for (int r = 0; r < std::max(runs, 1); ++r) {
