@@ -29,3 +29,4 @@ ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LI
 ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs depth_consistency SOURCES depth_consistency_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs thin_part_depth SOURCES thin_part_depth_test.cc LIBS ento3d_daisy_mvs)
+ento3d_add_test(daisy_mvs view_depth SOURCES view_depth_test.cc LIBS ento3d_daisy_mvs)

@@ -1,7 +1,11 @@
 #include "daisy_mvs/view_depth.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "core/camera.h"
@@ -56,7 +60,40 @@ ViewDepth CombinePairDepths(const std::vector<PairDepth>& pairs,
   return out;
 }
 
+namespace {
+
+// The normal of the plane through the valid back-projected points within
+// `radius` samples of (r, c) (least squares: the smallest eigenvector of
+// their scatter), or zero when fewer than 3 are there or they lie on a line.
+Eigen::Vector3d PlaneFitNormal(
+    const cv::Mat& depth, int r, int c, int radius,
+    const std::function<Eigen::Vector3d(int, int)>& point) {
+  std::vector<Eigen::Vector3d> points;
+  for (int y = std::max(0, r - radius);
+       y <= std::min(depth.rows - 1, r + radius); ++y)
+    for (int x = std::max(0, c - radius);
+         x <= std::min(depth.cols - 1, c + radius); ++x)
+      if (depth.at<float>(y, x) > 0) points.push_back(point(y, x));
+  if (points.size() < 3) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points)
+    scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+  const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+  // Collinear points (a one-sample-wide streak) define no plane.
+  if (!(eigenvalues(1) > 1e-6 * eigenvalues(2))) return Eigen::Vector3d::Zero();
+  return solver.eigenvectors().col(0);
+}
+
+}  // namespace
+
 void ComputeDepthNormals(const Camera& camera, ViewDepth* view_depth) {
+  // Window of the fallback fit: wide enough to hold a plane's worth of
+  // samples across a leg two or three samples wide.
+  constexpr int kFitRadius = 2;
   const cv::Mat& depth = view_depth->depth;
   const int s = view_depth->stride;
   view_depth->normal = cv::Mat::zeros(depth.size(), CV_32FC3);
@@ -68,16 +105,19 @@ void ComputeDepthNormals(const Camera& camera, ViewDepth* view_depth) {
   for (int r = 0; r < depth.rows; ++r) {
     for (int c = 0; c < depth.cols; ++c) {
       if (depth.at<float>(r, c) <= 0) continue;
-      // Central differences where both sides exist, else one-sided.
+      // Central differences where both sides exist, else one-sided; where a
+      // side is missing in both directions (thin parts, ragged edges), a
+      // plane through the valid samples around.
       const int c0 = (c > 0 && depth.at<float>(r, c - 1) > 0) ? c - 1 : c;
       const int c1 =
           (c + 1 < depth.cols && depth.at<float>(r, c + 1) > 0) ? c + 1 : c;
       const int r0 = (r > 0 && depth.at<float>(r - 1, c) > 0) ? r - 1 : r;
       const int r1 =
           (r + 1 < depth.rows && depth.at<float>(r + 1, c) > 0) ? r + 1 : r;
-      if (c0 == c1 || r0 == r1) continue;
-      Eigen::Vector3d n =
-          (point(r, c1) - point(r, c0)).cross(point(r1, c) - point(r0, c));
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      if (c0 != c1 && r0 != r1)
+        n = (point(r, c1) - point(r, c0)).cross(point(r1, c) - point(r0, c));
+      if (n.norm() == 0) n = PlaneFitNormal(depth, r, c, kFitRadius, point);
       if (n.norm() == 0) continue;
       n.normalize();
       if (n.dot(point(r, c)) > 0) n = -n;  // face the camera
