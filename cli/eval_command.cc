@@ -135,6 +135,14 @@ Sim3 TruthFromInput(const SurfaceArgs& args, const TruthPaths& truth) {
   return sim;
 }
 
+// Points by the similarity, normals by its rotation.
+void MoveBy(const Sim3& sim, std::vector<Eigen::Vector3f>* points,
+            std::vector<Eigen::Vector3f>* normals) {
+  for (Eigen::Vector3f& p : *points) p = (sim * p.cast<double>()).cast<float>();
+  for (Eigen::Vector3f& n : *normals)
+    n = (sim.rotation * n.cast<double>()).cast<float>();
+}
+
 // The thresholds in mm: --tau-mm as given, --tau-px times the ground pixel.
 std::vector<double> ThresholdsMm(const SurfaceArgs& args,
                                  const TruthPaths& truth,
@@ -165,11 +173,7 @@ void RunCloud(const SurfaceArgs& args) {
   const TriangleMesh true_mesh =
       ReadPlyMesh(RequireFile(truth.mesh, "the true mesh"));
   PointCloud cloud = ReadPlyPointCloud(args.input);
-  const Sim3 truth_from_input = TruthFromInput(args, truth);
-  for (Eigen::Vector3f& p : cloud.points)
-    p = (truth_from_input * p.cast<double>()).cast<float>();
-  for (Eigen::Vector3f& n : cloud.normals)
-    n = (truth_from_input.rotation * n.cast<double>()).cast<float>();
+  MoveBy(TruthFromInput(args, truth), &cloud.points, &cloud.normals);
   CloudMetricsOptions options;
   options.thresholds_mm = ThresholdsMm(args, truth, true_mesh);
   options.sampling.samples_per_mm2 = args.samples_per_mm2;
@@ -188,11 +192,7 @@ void RunMesh(const SurfaceArgs& args) {
   TriangleMesh mesh = ReadPlyMesh(args.input);
   Require<FormatError>(!mesh.faces.empty(), args.input,
                        ": has no faces (for a point cloud use `eval cloud`)");
-  const Sim3 truth_from_input = TruthFromInput(args, truth);
-  for (Eigen::Vector3f& v : mesh.vertices)
-    v = (truth_from_input * v.cast<double>()).cast<float>();
-  for (Eigen::Vector3f& n : mesh.normals)
-    n = (truth_from_input.rotation * n.cast<double>()).cast<float>();
+  MoveBy(TruthFromInput(args, truth), &mesh.vertices, &mesh.normals);
   MeshMetricsOptions options;
   options.thresholds_mm = ThresholdsMm(args, truth, true_mesh);
   options.sampling.samples_per_mm2 = args.samples_per_mm2;
