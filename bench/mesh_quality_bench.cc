@@ -9,7 +9,9 @@
 // each mesh beside the true one (OUT/compare_INPUT.png).
 //
 //   mesh_quality_bench FOLDER [--points 2000000] [--runs 1] [--threads 2]
-//       [--methods poisson,advancing-front,...] [--tau-px 2] [--voxel-px 0.5]
+//       [--methods poisson,advancing-front,...] [--tau-px 2] [--voxel-px 1]
+//       [--smooth-k 128] [--outlier-local 2] [--af-stop-after 30]
+//       [--inputs true-depth,densify]
 //       [--noise-px 0] [--out DIR]
 //   mesh_quality_bench --picture MESH.ply... OUT.png   (pictures only)
 //
@@ -50,7 +52,11 @@ struct Args {
   int threads = 2;
   std::vector<std::string> methods = {"poisson", "advancing-front"};
   double tau_px = 2.0;
-  double voxel_px = 0.5;
+  double voxel_px = 1.0;
+  int smooth_k = CloudCleanupOptions().smooth_k;
+  int af_stop_after = SurfaceOptions().af_stop_after_small_components;
+  double outlier_local = CloudCleanupOptions().statistical_local_ratio;
+  std::vector<std::string> inputs = {"true-depth", "densify"};
   double noise_px = 0.0;
   fs::path out;
 };
@@ -83,6 +89,14 @@ Args ParseArgs(int argc, char** argv) {
       args.tau_px = std::stod(value());
     else if (key == "--voxel-px")
       args.voxel_px = std::stod(value());
+    else if (key == "--inputs")
+      args.inputs = Split(value());
+    else if (key == "--outlier-local")
+      args.outlier_local = std::stod(value());
+    else if (key == "--af-stop-after")
+      args.af_stop_after = std::stoi(value());
+    else if (key == "--smooth-k")
+      args.smooth_k = std::stoi(value());
     else if (key == "--noise-px")
       args.noise_px = std::stod(value());
     else if (key == "--out")
@@ -125,6 +139,9 @@ MeshPipelineOptions MethodOptions(const std::string& method, const Args& args,
   MeshPipelineOptions options;
   options.cleanup.voxel_size_mm = args.voxel_px * ground_px;
   options.cleanup.num_threads = args.threads;
+  options.cleanup.smooth_k = args.smooth_k;
+  options.surface.af_stop_after_small_components = args.af_stop_after;
+  options.cleanup.statistical_local_ratio = args.outlier_local;
   options.scale_source = "synthetic scene (world in mm)";
   if (method == "poisson-untrimmed") {
     options.surface.method = SurfaceMethod::kPoisson;
@@ -353,14 +370,19 @@ int main(int argc, char** argv) {
       std::printf("  true %s area %.3f mm^2\n", PartName(label),
                   truth.part_area_mm2[label]);
 
+    auto wanted = [&](const std::string& name) {
+      return std::find(args.inputs.begin(), args.inputs.end(), name) !=
+             args.inputs.end();
+    };
     std::vector<std::pair<std::string, PointCloud>> inputs;
-    inputs.emplace_back(
-        "true-depth",
-        CloudFromTrueDepth(args.folder, truth, args.points,
-                           args.noise_px * truth.ground_pixel_mm, 3));
+    if (wanted("true-depth"))
+      inputs.emplace_back(
+          "true-depth",
+          CloudFromTrueDepth(args.folder, truth, args.points,
+                             args.noise_px * truth.ground_pixel_mm, 3));
     const fs::path fused = args.folder / "dense" / "fused.ply";
     std::error_code ec;
-    if (fs::exists(fused, ec))
+    if (wanted("densify") && fs::exists(fused, ec))
       inputs.emplace_back("densify", ReadPlyPointCloud(fused));
     for (const auto& [name, cloud] : inputs) {
       std::vector<Result> results;

@@ -148,11 +148,20 @@ void AddMeshCommand(CLI::App& app) {
   cmd->add_option("--outlier-std", o.cleanup.statistical_std_ratio,
                   "Standard deviations beyond which a point is an outlier")
       ->capture_default_str();
+  cmd->add_option("--outlier-local", o.cleanup.statistical_local_ratio,
+                  "Keep a rejected point whose mean neighbour distance is at "
+                  "most this multiple of its neighbours' (sparse but regular "
+                  "surface; 0: the global test alone)")
+      ->capture_default_str();
   cmd->add_option("--radius", o.cleanup.radius_mm,
                   "Radius outlier removal: radius in mm (0: off)")
       ->capture_default_str();
   cmd->add_option("--radius-neighbours", o.cleanup.radius_min_neighbours,
                   "Radius outlier removal: neighbours needed")
+      ->capture_default_str();
+  cmd->add_option("--smooth-k", o.cleanup.smooth_k,
+                  "Jet smoothing: move each point onto the quadric through "
+                  "this many neighbours before meshing (0: off)")
       ->capture_default_str();
   cmd->add_flag("--recompute-normals", o.cleanup.recompute_normals,
                 "Estimate normals even when the cloud has them");
@@ -173,6 +182,11 @@ void AddMeshCommand(CLI::App& app) {
   cmd->add_option("--af-max-edge", o.surface.af_max_edge_factor,
                   "Advancing front: longest triangle edge, in point spacings "
                   "(0: no limit; larger bridges gaps between legs)")
+      ->capture_default_str();
+  cmd->add_option("--af-stop-after", o.surface.af_stop_after_small_components,
+                  "Advancing front: stop seeding new pieces after this many "
+                  "in a row stayed under 1% of the largest (noise islands; "
+                  "0: seed until nothing is left)")
       ->capture_default_str();
   cmd->add_option("--hole-edges", o.repair.max_hole_edges,
                   "Fill holes bounded by at most this many edges")

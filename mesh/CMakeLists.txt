@@ -15,6 +15,7 @@ add_library(ento3d_mesh
   advancing_front_surface.cc
   cloud_cleanup.cc
   cloud_search.cc
+  cloud_smoothing.cc
   glb_io.cc
   hybrid_surface.cc
   landmarks.cc

@@ -3,8 +3,10 @@
 // surface interpolates the points and thin tubes stay as thin as sampled.
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "core/error.h"
@@ -14,14 +16,51 @@
 namespace ento3d::internal {
 namespace {
 
+// Components grown so far and their sizes (shared by CGAL's copies of the
+// priority).
+struct ComponentTally {
+  int component = 0;        // the one being grown
+  int facets_at_start = 0;  // the surface's facets when it was seeded
+  int largest = 0;          // facets of the largest component so far
+  int small_in_a_row = 0;   // consecutive components below min_fraction
+  bool stopped = false;
+};
+
 // CGAL's priority: the smallest Delaunay-sphere radius of the candidate
-// facet, or "never" when one of its edges is longer than max_edge.
+// facet, or "never" when one of its edges is longer than max_edge, or when
+// seeding has stopped. CGAL seeds each new component by scanning every
+// facet of the Delaunay triangulation, so a noisy cloud that leaves
+// thousands of islands of a few triangles (which the repair removes) costs
+// minutes; once `stop_after_small` components in a row stayed below
+// `min_fraction` of the largest, the remaining facets are never wanted and
+// the next scan ends the reconstruction.
 struct MaxEdgePriority {
-  double max_edge = 0.0;  // 0: no limit
+  double max_edge = 0.0;     // 0: no limit
+  int stop_after_small = 0;  // 0: seed until no facet is left
+  double min_fraction = 0.0;
+  std::shared_ptr<ComponentTally> tally = std::make_shared<ComponentTally>();
+
+  template <typename AdvancingFront>
+  void Count(const AdvancingFront& front) const {
+    ComponentTally& t = *tally;
+    const int component = front.number_of_connected_components();
+    if (component == t.component) return;
+    // A new component is being seeded: the previous one is complete.
+    const int grown = front.number_of_facets() - t.facets_at_start;
+    t.largest = std::max(t.largest, grown);
+    t.small_in_a_row = (t.component > 0 && grown < min_fraction * t.largest)
+                           ? t.small_in_a_row + 1
+                           : 0;
+    t.component = component;
+    t.facets_at_start = front.number_of_facets();
+    t.stopped = stop_after_small > 0 && t.small_in_a_row >= stop_after_small;
+  }
 
   template <typename AdvancingFront, typename CellHandle>
   double operator()(const AdvancingFront& front, CellHandle& cell,
                     const int& index) const {
+    Count(front);
+    if (tally->stopped) return front.infinity();
     if (max_edge > 0.0) {
       const double bound = max_edge * max_edge;
       // The facet opposite vertex `index` has the cell's other three.
@@ -48,7 +87,10 @@ TriangleMesh AdvancingFrontSurface(const PointCloud& cloud,
   for (const Eigen::Vector3f& p : cloud.points)
     points.emplace_back(p.x(), p.y(), p.z());
   std::vector<std::array<std::size_t, 3>> facets;
-  MaxEdgePriority priority{options.af_max_edge_factor * spacing};
+  MaxEdgePriority priority;
+  priority.max_edge = options.af_max_edge_factor * spacing;
+  priority.stop_after_small = options.af_stop_after_small_components;
+  priority.min_fraction = options.af_small_component_fraction;
   CGAL::advancing_front_surface_reconstruction(
       points.begin(), points.end(), std::back_inserter(facets), priority,
       options.af_radius_ratio_bound, options.af_beta);

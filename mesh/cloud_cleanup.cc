@@ -1,19 +1,23 @@
 // Cloud clean-up with PCL filters and OpenMP normal estimation.
 #include "mesh/cloud_cleanup.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
+#include <omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/radius_outlier_removal.h>
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/pcl_config.h>
 #include <pcl/point_types.h>
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "mesh/internal/cloud_smoothing.h"
 #include "mesh/normal_orientation.h"
 
 namespace ento3d {
@@ -76,6 +80,62 @@ PclCloud::Ptr Apply(Filter* filter, const PclCloud::Ptr& input) {
   return output;
 }
 
+// Statistical outlier removal as PCL's (mean distance to the k nearest
+// neighbours above mean + std_ratio * sigma over the cloud), except that a
+// rejected point whose mean distance is close to its neighbours' is kept
+// (CloudCleanupOptions::statistical_local_ratio).
+PclCloud::Ptr RemoveStatisticalOutliers(const PclCloud::Ptr& cloud,
+                                        const CloudCleanupOptions& options) {
+  const int k = options.statistical_k;
+  pcl::KdTreeFLANN<PclPoint> tree;
+  tree.setInputCloud(cloud);
+  const long n = static_cast<long>(cloud->size());
+  std::vector<float> mean(n, 0.0f);
+  std::vector<std::vector<int>> neighbours(n);
+#pragma omp parallel for schedule(dynamic, 4096) num_threads( \
+    options.num_threads > 0 ? options.num_threads : omp_get_max_threads())
+  for (long i = 0; i < n; ++i) {
+    std::vector<int> index(k + 1);
+    std::vector<float> squared(k + 1);
+    const int found =
+        tree.nearestKSearch(cloud->points[i], k + 1, index, squared);
+    double sum = 0.0;
+    for (int j = 1; j < found; ++j) sum += std::sqrt(squared[j]);
+    mean[i] = found > 1 ? static_cast<float>(sum / (found - 1)) : 0.0f;
+    index.erase(index.begin());
+    index.resize(std::max(found - 1, 0));
+    neighbours[i] = std::move(index);
+  }
+  double sum = 0.0, sum2 = 0.0;
+  for (float d : mean) {
+    sum += d;
+    sum2 += double(d) * d;
+  }
+  const double mu = sum / n;
+  const double sigma = std::sqrt(std::max(0.0, sum2 / n - mu * mu));
+  const double threshold = mu + options.statistical_std_ratio * sigma;
+  PclCloud::Ptr out(new PclCloud);
+  out->points.reserve(cloud->size());
+  std::vector<float> around;
+  for (long i = 0; i < n; ++i) {
+    bool keep = mean[i] <= threshold;
+    if (!keep && options.statistical_local_ratio > 0.0 &&
+        !neighbours[i].empty()) {
+      around.clear();
+      for (int j : neighbours[i]) around.push_back(mean[j]);
+      std::nth_element(around.begin(), around.begin() + around.size() / 2,
+                       around.end());
+      keep = mean[i] <=
+             options.statistical_local_ratio * around[around.size() / 2];
+    }
+    if (keep) out->points.push_back(cloud->points[i]);
+  }
+  out->width = static_cast<uint32_t>(out->points.size());
+  out->height = 1;
+  out->is_dense = true;
+  return out;
+}
+
 // Normals from PCA of the k nearest neighbours (PCL, OpenMP). Points
 // without a valid normal (too few neighbours) are dropped.
 PclCloud::Ptr EstimateNormals(const PclCloud::Ptr& cloud, int k, int threads) {
@@ -136,6 +196,9 @@ bool CloudCleanupOptions::Check(std::string* error) const {
   if (!(statistical_std_ratio > 0.0))
     return fail(StrCat("statistical_std_ratio = ", statistical_std_ratio,
                        ": must be > 0"));
+  if (!(statistical_local_ratio >= 0.0))
+    return fail(StrCat("statistical_local_ratio = ", statistical_local_ratio,
+                       ": must be >= 0"));
   if (!(radius_mm >= 0.0))
     return fail(StrCat("radius_mm = ", radius_mm, ": must be >= 0"));
   if (radius_min_neighbours < 1)
@@ -145,6 +208,9 @@ bool CloudCleanupOptions::Check(std::string* error) const {
     return fail(StrCat("normal_k = ", normal_k, ": must be >= 3"));
   if (orientation_k < 2)
     return fail(StrCat("orientation_k = ", orientation_k, ": must be >= 2"));
+  if (smooth_k != 0 && smooth_k < 6)
+    return fail(StrCat("smooth_k = ", smooth_k,
+                       ": must be 0 (off) or >= 6 (a quadric's coefficients)"));
   if (num_threads < 0)
     return fail(StrCat("num_threads = ", num_threads, ": must be >= 0"));
   return true;
@@ -157,8 +223,12 @@ std::string CloudCleanupSummary::Report() const {
                 " radius outliers removed, voxel -> ", after_voxel, ", ",
                 unoriented_points, " without a usable normal); normals ",
                 normals_estimated ? "estimated" : "from input",
-                ", oriented by ", orientation, " (", FormatDuration(seconds),
-                ")");
+                ", oriented by ", orientation,
+                smooth_k_used > 0
+                    ? StrCat("; ", smoothed_points, " jet-smoothed over ",
+                             smooth_k_used, " neighbours")
+                    : std::string(),
+                " (", FormatDuration(seconds), ")");
 }
 
 PointCloud CleanCloud(const PointCloud& cloud,
@@ -180,11 +250,8 @@ PointCloud CleanCloud(const PointCloud& cloud,
           " NaN/infinite removed); at least ", kMinPoints, " are needed");
   if (options.statistical_k > 0 &&
       pcl_cloud->size() > size_t(options.statistical_k)) {
-    pcl::StatisticalOutlierRemoval<PclPoint> sor;
-    sor.setMeanK(options.statistical_k);
-    sor.setStddevMulThresh(options.statistical_std_ratio);
     const size_t before = pcl_cloud->size();
-    pcl_cloud = Apply(&sor, pcl_cloud);
+    pcl_cloud = RemoveStatisticalOutliers(pcl_cloud, options);
     s.removed_statistical = before - pcl_cloud->size();
   }
   if (options.radius_mm > 0.0) {
@@ -240,6 +307,10 @@ PointCloud CleanCloud(const PointCloud& cloud,
   Require(out.size() >= kMinPoints, source, ": only ", out.size(),
           " points have a usable normal; the cloud is too sparse for k = ",
           options.normal_k, " neighbours");
+  s.smooth_k_used = options.smooth_k;
+  if (options.smooth_k > 0)
+    s.smoothed_points = internal::JetSmoothPoints(
+        options.smooth_k, options.num_threads, &out.points);
   s.output_points = out.size();
   s.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

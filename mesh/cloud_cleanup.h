@@ -21,10 +21,28 @@ struct CloudCleanupOptions {
   // removed. k = 0 disables it.
   int statistical_k = 16;
   double statistical_std_ratio = 2.0;
+  // A point that test rejects is kept when its mean distance is at most this
+  // multiple of the median of its k neighbours' mean distances: a surface
+  // seen at grazing angles or half occluded (the waist under the wings) is
+  // sparse but regular, an outlier is far apart from its neighbours. On the
+  // noise-free synthetic cloud the global test alone removed 3.6% of the
+  // points, all on the surface, and 6.5% of the body's area with them.
+  // 0 keeps the global test alone.
+  double statistical_local_ratio = 2.0;
   // Radius outlier removal: points with fewer than radius_min_neighbours
   // others within radius_mm are removed. radius_mm = 0 disables it.
   double radius_mm = 0.0;
   int radius_min_neighbours = 4;
+  // Jet smoothing (the last step): each point moves onto the quadric fitted
+  // to its smooth_k nearest neighbours, averaging depth noise away before
+  // the surface interpolates the points. 0 disables it. On the 1600 px DAISY
+  // cloud of the synthetic specimen (voxel 1 ground px, advancing front;
+  // bench/mesh_quality_bench) k = 0 / 32 / 64 / 128 / 256 gave chamfer
+  // 0.92 / 0.69 / 0.62 / 0.61 / 0.67 ground px, area of body, legs and
+  // antennae +98 / +28 / +14 / +6 / +0.5 % (roughness at the points'
+  // spacing) and leg completeness 99.7 / 99.5 / 99.2 / 98.1 / 92.9 %: 256
+  // starts to flatten the legs.
+  int smooth_k = 128;
   // Neighbours used to estimate normals where the cloud has none.
   int normal_k = 16;
   // Re-estimate normals even when the cloud has them.
@@ -48,6 +66,8 @@ struct CloudCleanupSummary {
   bool normals_estimated = false;
   std::string orientation;       // "input", "cameras" or "mst"
   size_t unoriented_points = 0;  // MST could not reach them; removed
+  int smooth_k_used = 0;
+  size_t smoothed_points = 0;  // moved by jet smoothing
   double seconds = 0.0;
   std::string Report() const;
 };

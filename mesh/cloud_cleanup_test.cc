@@ -1,5 +1,6 @@
 #include "mesh/cloud_cleanup.h"
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -48,6 +49,40 @@ TEST(CloudCleanup, RemovesInjectedOutliers) {
   EXPECT_EQ(summary.orientation, "input");
 }
 
+// A plane sampled densely (0.01 mm) next to a strip sampled three times
+// more sparsely (a surface seen at grazing angles), and five isolated
+// points 0.5 mm above it.
+TEST(CloudCleanup, KeepsSparseSurfaceButNotIsolatedOutliers) {
+  PointCloud cloud;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j)
+      cloud.points.emplace_back(0.01f * i, 0.01f * j, 0.0f);
+  const size_t dense = cloud.size();
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 34; ++j)
+      cloud.points.emplace_back(1.02f + 0.03f * i, 0.03f * j, 0.0f);
+  const size_t sparse = cloud.size() - dense;
+  for (int i = 0; i < 5; ++i) cloud.points.emplace_back(0.2f * i, 0.5f, 0.5f);
+  cloud.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());
+  auto count = [&](const PointCloud& clean) {
+    std::array<size_t, 3> n{};  // dense, sparse, outliers
+    for (const Eigen::Vector3f& p : clean.points)
+      ++n[p.z() > 0.1f ? 2 : p.x() > 1.01f ? 1 : 0];
+    return n;
+  };
+  CloudCleanupOptions options;
+  CloudCleanupSummary summary;
+  const auto kept = count(CleanCloud(cloud, options, {}, &summary));
+  EXPECT_EQ(kept[0], dense) << summary.Report();
+  EXPECT_GE(kept[1], sparse - 2) << summary.Report();
+  EXPECT_EQ(kept[2], 0u) << summary.Report();
+  // The global test alone takes the sparse strip for outliers.
+  options.statistical_local_ratio = 0.0;
+  const auto global = count(CleanCloud(cloud, options, {}, &summary));
+  EXPECT_LT(global[1], sparse / 2) << summary.Report();
+  EXPECT_EQ(global[2], 0u);
+}
+
 TEST(CloudCleanup, EstimatesAndOrientsNormalsByMst) {
   PointCloud cloud = SampleEllipsoid(4000, Eigen::Vector3d(1.5, 1, 0.7));
   cloud.normals.clear();
@@ -90,6 +125,37 @@ TEST(CloudCleanup, VoxelDownSamples) {
   EXPECT_GT(summary.after_voxel, 900u);
   for (const Eigen::Vector3f& n : clean.normals)
     EXPECT_NEAR(n.norm(), 1.0f, 1e-4f);
+}
+
+// RMS distance of the points from the unit sphere.
+double RmsOffSphere(const PointCloud& cloud) {
+  double sum = 0.0;
+  for (const Eigen::Vector3f& p : cloud.points)
+    sum += (p.norm() - 1.0) * (p.norm() - 1.0);
+  return std::sqrt(sum / cloud.size());
+}
+
+// Noise of a quarter of the spacing on a unit sphere: jet smoothing over 24
+// neighbours (6 coefficients) leaves less than half of it (0.40 measured),
+// and keeps the sphere's radius: a plane fit would pull the points inward
+// by the curvature, a quadric does not.
+TEST(CloudCleanup, JetSmoothingAveragesNoiseAndKeepsCurvature) {
+  const PointCloud noisy =
+      SampleEllipsoid(8000, Eigen::Vector3d(1, 1, 1), 0.01);
+  CloudCleanupOptions options;
+  options.statistical_k = 0;
+  options.smooth_k = 24;
+  CloudCleanupSummary summary;
+  const PointCloud smooth = CleanCloud(noisy, options, {}, &summary);
+  ASSERT_EQ(smooth.size(), noisy.size());
+  EXPECT_EQ(summary.smoothed_points, noisy.size());
+  EXPECT_NEAR(RmsOffSphere(noisy), 0.01, 0.001);
+  EXPECT_LT(RmsOffSphere(smooth), 0.005) << summary.Report();
+  double mean_radius = 0.0;
+  for (const Eigen::Vector3f& p : smooth.points) mean_radius += p.norm();
+  EXPECT_NEAR(mean_radius / smooth.size(), 1.0, 5e-4);
+  options.smooth_k = 4;  // fewer points than a quadric's coefficients
+  EXPECT_THROW(CleanCloud(noisy, options, {}, &summary), OptionError);
 }
 
 TEST(CloudCleanup, BadInputGivesClearErrors) {

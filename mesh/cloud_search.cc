@@ -67,24 +67,33 @@ double CloudSearch::AverageSpacing(int k, size_t max_samples) const {
   if (n < 2) return 0.0;
   const int neighbours = std::min<int>(k + 1, static_cast<int>(n));
   const size_t step = std::max<size_t>(1, n / std::max<size_t>(1, max_samples));
-  double sum = 0.0;
-  size_t count = 0;
-#pragma omp parallel reduction(+ : sum, count)
+  // Per-sample means summed in index order afterwards: a reduction's order
+  // depends on the thread count, and its last bits moved the advancing
+  // front's edge bound, so meshes changed with the number of threads.
+  const long samples = static_cast<long>((n + step - 1) / step);
+  std::vector<double> means(samples, -1.0);
+#pragma omp parallel
   {
     std::vector<int> index;
     std::vector<float> squared;
 #pragma omp for
-    for (long i = 0; i < static_cast<long>(n); i += static_cast<long>(step)) {
+    for (long s = 0; s < samples; ++s) {
       // The first neighbour is the point itself; average over the others,
       // as CGAL's compute_average_spacing does.
-      if (impl_->tree.nearestKSearch(impl_->cloud->points[i], neighbours, index,
-                                     squared) < 2)
+      if (impl_->tree.nearestKSearch(impl_->cloud->points[s * step], neighbours,
+                                     index, squared) < 2)
         continue;
       double mean = 0.0;
       for (size_t j = 1; j < squared.size(); ++j) mean += std::sqrt(squared[j]);
-      sum += mean / double(squared.size() - 1);
-      ++count;
+      means[s] = mean / double(squared.size() - 1);
     }
+  }
+  double sum = 0.0;
+  size_t count = 0;
+  for (const double mean : means) {
+    if (mean < 0.0) continue;
+    sum += mean;
+    ++count;
   }
   return count > 0 ? sum / double(count) : 0.0;
 }

@@ -95,6 +95,13 @@ bool SurfaceOptions::Check(std::string* error) const {
   if (!(af_max_edge_factor >= 0.0))
     return fail(
         StrCat("af_max_edge_factor = ", af_max_edge_factor, ": must be >= 0"));
+  if (af_stop_after_small_components < 0)
+    return fail(StrCat("af_stop_after_small_components = ",
+                       af_stop_after_small_components, ": must be >= 0"));
+  if (!(af_small_component_fraction >= 0.0 &&
+        af_small_component_fraction < 1.0))
+    return fail(StrCat("af_small_component_fraction = ",
+                       af_small_component_fraction, ": must be in [0, 1)"));
   if (!(hybrid_unexplained_factor > 0.0 &&
         hybrid_region_factor >= hybrid_unexplained_factor))
     return fail(

@@ -46,6 +46,14 @@ struct SurfaceOptions {
   // spacing are not created (0 = no limit); keeps gaps open, so noisy
   // clouds get no webs between legs.
   double af_max_edge_factor = 5.0;
+  // Advancing front: seeding of new components stops once this many in a
+  // row grew fewer faces than af_small_component_fraction of the largest
+  // (noise islands, removed by the repair anyway; 0 = seed until no
+  // triangle is left). CGAL scans the whole triangulation for each seed: on
+  // the 1600 px DAISY cloud of the synthetic specimen, 3000 islands took
+  // 11 minutes of a 12-minute reconstruction.
+  int af_stop_after_small_components = 30;
+  double af_small_component_fraction = 0.01;
   // Hybrid: points farther than this many spacings from the Poisson surface
   // are "unexplained" (a leg Poisson shrank or dropped); Poisson faces and
   // points within hybrid_region_factor spacings of them are re-meshed by

@@ -1,6 +1,7 @@
 #include "mesh/surface.h"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +112,55 @@ TEST(Surface, AdvancingFrontKeepsAThinTubeThin) {
   EXPECT_NEAR(mesh.SurfaceArea(), tube_area, 0.1 * tube_area);
   // Oriented outward (from the input normals).
   EXPECT_GT(SignedVolume(mesh), 0.0);
+}
+
+// A sphere and 200 islands of a few points each around it (noise that
+// survived the clean-up): seeding stops after the islands that come first
+// in CGAL's order, the sphere stays whole, and with the rule off every
+// island becomes a piece of its own.
+TEST(Surface, AdvancingFrontStopsSeedingAfterRunsOfIslands) {
+  PointCloud cloud = testing::SampleEllipsoid(4000, Eigen::Vector3d(1, 1, 1));
+  std::mt19937 rng(3);
+  std::normal_distribution<float> jitter(0.0f, 0.004f);
+  std::uniform_real_distribution<float> angle(0.0f, 2.0f * float(M_PI));
+  for (int i = 0; i < 200; ++i) {
+    const float a = angle(rng), b = angle(rng);
+    const Eigen::Vector3f centre =
+        2.0f * Eigen::Vector3f(std::cos(a) * std::cos(b),
+                               std::sin(a) * std::cos(b), std::sin(b));
+    for (int j = 0; j < 4; ++j) {
+      cloud.points.push_back(
+          centre + Eigen::Vector3f(jitter(rng), jitter(rng), jitter(rng)));
+      cloud.normals.push_back(centre.normalized());
+    }
+  }
+  SurfaceOptions options;
+  options.method = SurfaceMethod::kAdvancingFront;
+  options.af_stop_after_small_components = 0;
+  SurfaceSummary all_summary, stopped_summary;
+  const TriangleMesh all = ReconstructSurface(cloud, options, &all_summary);
+  options.af_stop_after_small_components = 10;
+  const TriangleMesh stopped =
+      ReconstructSurface(cloud, options, &stopped_summary);
+  const size_t all_pieces = AnalyzeTopology(all).components;
+  const size_t stopped_pieces = AnalyzeTopology(stopped).components;
+  EXPECT_GT(all_pieces, 100u) << all_summary.Report();
+  EXPECT_LT(stopped_pieces, all_pieces / 2)
+      << stopped_pieces << " of " << all_pieces << "; "
+      << stopped_summary.Report();
+  // The sphere: its area whether or not the islands were seeded.
+  auto sphere_area = [](const TriangleMesh& mesh) {
+    double area = 0.0;
+    for (const Eigen::Vector3i& f : mesh.faces) {
+      const Eigen::Vector3f& a = mesh.vertices[f[0]];
+      if (a.norm() > 1.5f) continue;
+      area +=
+          0.5 * (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm();
+    }
+    return area;
+  };
+  EXPECT_NEAR(sphere_area(stopped), 4 * M_PI, 0.05 * 4 * M_PI);
+  EXPECT_NEAR(sphere_area(stopped), sphere_area(all), 1e-6);
 }
 
 // The default (Poisson, trimmed) on a leg-like tube: thin tubes are where
