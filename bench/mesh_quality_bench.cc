@@ -11,6 +11,7 @@
 //   mesh_quality_bench FOLDER [--points 2000000] [--runs 1] [--threads 2]
 //       [--methods poisson,advancing-front,...] [--tau-px 2] [--voxel-px 1]
 //       [--smooth-k 128] [--outlier-local 2] [--af-stop-after 30]
+//       [--close-fraction 0]
 //       [--inputs true-depth,densify]
 //       [--noise-px 0] [--out DIR]
 //   mesh_quality_bench --picture MESH.ply... OUT.png   (pictures only)
@@ -56,6 +57,8 @@ struct Args {
   int smooth_k = CloudCleanupOptions().smooth_k;
   int af_stop_after = SurfaceOptions().af_stop_after_small_components;
   double outlier_local = CloudCleanupOptions().statistical_local_ratio;
+  // MeshRepairOptions::close_max_hole_fraction (0: leave the mesh open).
+  double close_fraction = MeshRepairOptions().close_max_hole_fraction;
   std::vector<std::string> inputs = {"true-depth", "densify"};
   double noise_px = 0.0;
   fs::path out;
@@ -95,6 +98,8 @@ Args ParseArgs(int argc, char** argv) {
       args.outlier_local = std::stod(value());
     else if (key == "--af-stop-after")
       args.af_stop_after = std::stoi(value());
+    else if (key == "--close-fraction")
+      args.close_fraction = std::stod(value());
     else if (key == "--smooth-k")
       args.smooth_k = std::stoi(value());
     else if (key == "--noise-px")
@@ -142,6 +147,7 @@ MeshPipelineOptions MethodOptions(const std::string& method, const Args& args,
   options.cleanup.smooth_k = args.smooth_k;
   options.surface.af_stop_after_small_components = args.af_stop_after;
   options.cleanup.statistical_local_ratio = args.outlier_local;
+  options.repair.close_max_hole_fraction = args.close_fraction;
   options.scale_source = "synthetic scene (world in mm)";
   if (method == "poisson-untrimmed") {
     options.surface.method = SurfaceMethod::kPoisson;
@@ -281,6 +287,9 @@ void PrintTable(const std::string& input, const std::vector<Result>& results,
   });
   row("components", "", [&](const Result& r) {
     return fmt("%.0f", double(r.scores.components));
+  });
+  row("edges shared when welded", "(two-sided sheets)", [&](const Result& r) {
+    return fmt("%.0f", double(r.scores.welded_non_manifold_edges));
   });
   row("points meshed", "",
       [&](const Result& r) { return fmt("%.0f", double(r.points_meshed)); });

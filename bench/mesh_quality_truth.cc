@@ -194,9 +194,10 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
                      double tau_mm) {
   MeshScores s;
   s.tau_mm = tau_mm;
-  const MeshTopology topology = AnalyzeTopology(mesh, true);
+  const MeshTopology topology = AnalyzeTopology(mesh);
   s.watertight = topology.IsWatertight();
   s.components = topology.components;
+  s.welded_non_manifold_edges = AnalyzeTopology(mesh, true).non_manifold_edges;
   s.area_mm2 = mesh.SurfaceArea();
   s.volume_mm3 = SignedVolume(mesh);
 
@@ -275,6 +276,48 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
   return s;
 }
 
+namespace {
+
+// The normal of the true depth map at pixel (x, y) in camera coordinates,
+// from the points of its row and column neighbours (central differences
+// where both exist), facing the camera; zero without neighbours (the
+// clean-up drops those, as it drops densify's).
+Eigen::Vector3d DepthNormal(const Camera& camera, const cv::Mat& depth, int x,
+                            int y) {
+  auto point = [&](int u, int v, Eigen::Vector3d* p) {
+    if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return false;
+    const float d = depth.at<float>(v, u);
+    if (!(d > 0.0f)) return false;
+    *p = camera.RayFromPixel({u + 0.5, v + 0.5}) * d;
+    return true;
+  };
+  auto difference = [&](int dx, int dy, Eigen::Vector3d* out) {
+    Eigen::Vector3d a, b, c;
+    const bool centre = point(x, y, &c);
+    const bool after = point(x + dx, y + dy, &a);
+    const bool before = point(x - dx, y - dy, &b);
+    if (after && before)
+      *out = a - b;
+    else if (after && centre)
+      *out = a - c;
+    else if (before && centre)
+      *out = c - b;
+    else
+      return false;
+    return true;
+  };
+  Eigen::Vector3d row, column, centre;
+  if (!point(x, y, &centre) || !difference(1, 0, &row) ||
+      !difference(0, 1, &column))
+    return Eigen::Vector3d::Zero();
+  Eigen::Vector3d n = row.cross(column);
+  if (!(n.norm() > 0.0)) return Eigen::Vector3d::Zero();
+  n.normalize();
+  return n.dot(centre) > 0.0 ? -n : n;
+}
+
+}  // namespace
+
 PointCloud CloudFromTrueDepth(const fs::path& folder, const TruthSurface& truth,
                               size_t max_points, double noise_mm,
                               unsigned seed) {
@@ -315,6 +358,11 @@ PointCloud CloudFromTrueDepth(const fs::path& folder, const TruthSurface& truth,
         const Eigen::Vector3d ray = camera.RayFromPixel({x + 0.5, y + 0.5});
         const double d = depth + noise_mm * noise(rng) / ray.norm();
         cloud.points.push_back((world_from_cam * (ray * d)).cast<float>());
+        // As densify gives them: across the depth map, facing the camera
+        // (the mesh step tells a wing's two sides by them).
+        cloud.normals.push_back(
+            (world_from_cam.rotation * DepthNormal(camera, view.depth, x, y))
+                .cast<float>());
         if (!colour.empty()) {
           const cv::Vec3b bgr = colour.at<cv::Vec3b>(y, x);
           cloud.colors.emplace_back(bgr[2], bgr[1], bgr[0]);

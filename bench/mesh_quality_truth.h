@@ -78,8 +78,12 @@ struct MeshScores {
   double normal_consistency = 0.0;  // mean |cos| to the nearest true face
   std::array<PartScores, kNumParts> parts{};
   double area_mm2 = 0.0;
-  bool watertight = false;  // synth's topology check of the mesh
+  // Topology as written (indexed): every component closed and manifold.
+  bool watertight = false;
   size_t components = 0;
+  // With identical positions welded: edges of more than two faces where
+  // closed parts touch (a two-sided wing along its root on the body).
+  size_t welded_non_manifold_edges = 0;
   double volume_mm3 = 0.0;  // signed volume; a volume only when watertight
   // synth's EvaluateMesh on the raw truth (what `ento3d eval mesh` prints).
   double synth_chamfer_mm = 0.0;

@@ -191,6 +191,11 @@ void AddMeshCommand(CLI::App& app) {
   cmd->add_option("--hole-edges", o.repair.max_hole_edges,
                   "Fill holes bounded by at most this many edges")
       ->capture_default_str();
+  cmd->add_option("--close", o.repair.close_max_hole_fraction,
+                  "Close the surface: make wings (sheets seen from both "
+                  "sides) two-sided and fill holes whose border is at most "
+                  "this fraction of the bounding-box diagonal (0: leave open)")
+      ->capture_default_str();
   cmd->add_option("--target-faces", o.simplify.target_faces,
                   "Decimate the mesh to at most this many faces (0: keep)")
       ->capture_default_str();

@@ -2,7 +2,7 @@
 # -> colours, exports and measurements. CGAL and PCL are PRIVATE: the public
 # headers speak core types only. CGAL translation units are few on purpose
 # (normal_orientation, poisson_surface, advancing_front_surface, mesh_repair,
-# mesh_simplify): each takes a minute and 1-2 GB to compile.
+# mesh_close, mesh_simplify): each takes a minute and 1-2 GB to compile.
 find_package(CGAL REQUIRED)
 include(CGAL_Eigen3_support)
 # PCL's config looks for VTK (an optional dependency of pcl_2d, pulled in by
@@ -19,6 +19,7 @@ add_library(ento3d_mesh
   glb_io.cc
   hybrid_surface.cc
   landmarks.cc
+  mesh_close.cc
   mesh_export.cc
   mesh_measure.cc
   mesh_pipeline.cc

@@ -150,6 +150,7 @@ json OptionsJson(const MeshPipelineOptions& o) {
           {"repair",
            {{"min_component_fraction", o.repair.min_component_fraction},
             {"max_hole_edges", o.repair.max_hole_edges},
+            {"close_max_hole_fraction", o.repair.close_max_hole_fraction},
             {"remove_self_intersections", o.repair.remove_self_intersections}}},
           {"simplify",
            {{"target_faces", o.simplify.target_faces},

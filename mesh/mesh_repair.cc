@@ -3,9 +3,15 @@
 // non-manifold configurations) into a manifold, oriented Surface_mesh.
 #include "mesh/mesh_repair.h"
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -18,6 +24,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -25,6 +33,7 @@
 #include "core/mesh_topology.h"
 #include "core/progress.h"
 #include "mesh/internal/cgal_mesh.h"
+#include "mesh/internal/mesh_close.h"
 
 namespace ento3d {
 namespace {
@@ -34,6 +43,10 @@ using internal::Point3;
 using internal::SurfaceMesh;
 using Face = SurfaceMesh::Face_index;
 using Halfedge = SurfaceMesh::Halfedge_index;
+using Vertex = SurfaceMesh::Vertex_index;
+using internal::Vector3;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<
+    internal::Kernel, CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>>>;
 
 SurfaceMesh SoupToMesh(const TriangleMesh& mesh, size_t* repairs) {
   std::vector<Point3> points;
@@ -129,6 +142,111 @@ void FillSmallHoles(int max_edges, SurfaceMesh* sm, size_t* filled,
   }
 }
 
+// The input's vertex normals (the cloud's, oriented toward the cameras) by
+// position: the soup repair renumbers vertices but keeps coordinates.
+std::map<Point3, Vector3> GivenNormals(const TriangleMesh& mesh) {
+  std::map<Point3, Vector3> normals;
+  if (mesh.normals.size() != mesh.vertices.size()) return normals;
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3f& v = mesh.vertices[i];
+    const Eigen::Vector3f& n = mesh.normals[i];
+    normals.emplace(Point3(v.x(), v.y(), v.z()), Vector3(n.x(), n.y(), n.z()));
+  }
+  return normals;
+}
+
+// Orients each connected component outward. On a solid, a face's ray
+// along its outward normal leaves without meeting the component again and
+// the ray against it meets the far wall; so per component, sampled faces
+// vote by which of their two rays meets the component. Where the rays cannot
+// tell (a sheet: both leave), the given vertex normals (the cloud's, facing
+// the cameras that saw each point) vote. Both are needed: the soup repair
+// picks a side per component at random; normals that face the nearest
+// camera are wrong far from the rig's centre (the synthetic specimen's head
+// and antennae), and the sign of the volume a component encloses is wrong
+// for open, bent tubes (legs of the DAISY cloud came out inside out).
+void OrientComponents(const std::map<Point3, Vector3>& normals,
+                      SurfaceMesh* sm) {
+  if (sm->is_empty()) return;
+  auto component =
+      sm->add_property_map<Face, std::size_t>("f:orient_component", 0).first;
+  const size_t count = PMP::connected_components(*sm, component);
+  std::vector<std::vector<Face>> faces(count);
+  for (Face f : sm->faces()) faces[component[f]].push_back(f);
+  // Evenly spread samples per component (the rays are the cost).
+  constexpr size_t kSamples = 256;
+  std::vector<Face> samples;
+  std::vector<int> sampled(count, 0);
+  for (size_t k = 0; k < count; ++k) {
+    const size_t step = std::max<size_t>(1, faces[k].size() / kSamples);
+    for (size_t i = 0; i < faces[k].size(); i += step, ++sampled[k])
+      samples.push_back(faces[k][i]);
+  }
+  const Tree tree(sm->faces().begin(), sm->faces().end(), *sm);
+  std::vector<int> meets_front(count, 0), meets_back(count, 0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long i = 0; i < static_cast<long>(samples.size()); ++i) {
+    const Face f = samples[i];
+    const size_t k = component[f];
+    const Halfedge h = sm->halfedge(f);
+    const Point3 c =
+        CGAL::centroid(sm->point(sm->source(h)), sm->point(sm->target(h)),
+                       sm->point(sm->target(sm->next(h))));
+    const Vector3 n = PMP::compute_face_normal(f, *sm);
+    auto meets_own = [&](const Vector3& d) {
+      std::vector<Tree::Primitive_id> hits;
+      tree.all_intersected_primitives(internal::Kernel::Ray_3(c, d),
+                                      std::back_inserter(hits));
+      for (Face g : hits)
+        if (g != f && component[g] == k) return true;
+      return false;
+    };
+    const bool front = meets_own(n), back = meets_own(-n);
+#pragma omp atomic
+    meets_front[k] += front;
+#pragma omp atomic
+    meets_back[k] += back;
+  }
+  std::vector<double> vote(count, 0.0);
+  if (!normals.empty()) {
+    for (Face f : sm->faces()) {
+      const Vector3 n = PMP::compute_face_normal(f, *sm);
+      for (Vertex v : CGAL::vertices_around_face(sm->halfedge(f), *sm)) {
+        const auto it = normals.find(sm->point(v));
+        if (it != normals.end()) vote[component[f]] += n * it->second;
+      }
+    }
+  }
+  std::vector<Face> flip;
+  for (size_t k = 0; k < count; ++k) {
+    const int more = std::max(meets_front[k], meets_back[k]);
+    const int less = std::min(meets_front[k], meets_back[k]);
+    // Rays decide when a tenth of the samples meet the component and one
+    // direction meets it at least twice as often as the other.
+    const bool rays_tell = more >= 0.1 * sampled[k] && more >= 2 * less;
+    const bool inside_out =
+        rays_tell ? meets_front[k] > meets_back[k] : vote[k] < 0.0;
+    if (inside_out) flip.insert(flip.end(), faces[k].begin(), faces[k].end());
+  }
+  sm->remove_property_map(component);
+  if (!flip.empty()) PMP::reverse_face_orientations(flip, *sm);
+}
+
+// Positions of vertices whose given normal points against the surface
+// around them: seen from the other side (a membrane's far side).
+std::set<Point3> SeenFromBehind(const std::map<Point3, Vector3>& normals,
+                                const SurfaceMesh& sm) {
+  std::set<Point3> behind;
+  if (normals.empty()) return behind;
+  for (Vertex v : sm.vertices()) {
+    const auto it = normals.find(sm.point(v));
+    if (it != normals.end() &&
+        PMP::compute_vertex_normal(v, sm) * it->second < 0.0)
+      behind.insert(sm.point(v));
+  }
+  return behind;
+}
+
 }  // namespace
 
 bool MeshRepairOptions::Check(std::string* error) const {
@@ -142,18 +260,29 @@ bool MeshRepairOptions::Check(std::string* error) const {
                     ": must be >= 0");
     return false;
   }
+  if (!(close_max_hole_fraction >= 0.0)) {
+    *error = StrCat("MeshRepairOptions::close_max_hole_fraction = ",
+                    close_max_hole_fraction, ": must be >= 0");
+    return false;
+  }
   return true;
 }
 
 std::string MeshRepairSummary::Report() const {
-  return StrCat("repair: ", input_faces, " -> ", output_faces, " faces; ",
-                soup_repairs, " bad polygons, ", components_removed,
-                " small components removed; ", holes_filled, " holes filled, ",
-                holes_left, " left open; self-intersections ",
-                self_intersections_found, " found, ", self_intersections_left,
-                " left; ", closed ? "closed" : "open", ", ",
-                manifold ? "manifold" : "NOT manifold", " (",
-                FormatDuration(seconds), ")");
+  return StrCat(
+      "repair: ", input_faces, " -> ", output_faces, " faces; ", soup_repairs,
+      " bad polygons, ", components_removed, " small components removed; ",
+      holes_filled, " holes filled, ", holes_left,
+      " left open; self-intersections ", self_intersections_found, " found, ",
+      self_intersections_left, " left; ",
+      membrane_faces + closing_holes_filled + closing_holes_left > 0
+          ? StrCat("closing: ", membrane_faces, " membrane faces (",
+                   membrane_area_mm2, " mm^2) made two-sided, ",
+                   closing_holes_filled, " holes filled, ", closing_holes_left,
+                   " left open; ")
+          : std::string(),
+      closed ? "closed" : "open", ", ", manifold ? "manifold" : "NOT manifold",
+      " (", FormatDuration(seconds), ")");
 }
 
 TriangleMesh RepairMesh(const TriangleMesh& mesh,
@@ -167,6 +296,8 @@ TriangleMesh RepairMesh(const TriangleMesh& mesh,
   MeshRepairSummary s;
   s.input_faces = mesh.faces.size();
   SurfaceMesh sm = SoupToMesh(mesh, &s.soup_repairs);
+  const std::map<Point3, Vector3> given = GivenNormals(mesh);
+  OrientComponents(given, &sm);
   Require(sm.number_of_faces() > 0, source,
           ": no valid face left after removing degenerate and duplicate "
           "faces");
@@ -196,8 +327,24 @@ TriangleMesh RepairMesh(const TriangleMesh& mesh,
     s.holes_left = cycles.size();
   }
   sm.collect_garbage();
+  if (options.close_max_hole_fraction > 0.0 && !CGAL::is_closed(sm)) {
+    const CGAL::Bbox_3 box = PMP::bbox(sm);
+    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) +
+                                      CGAL::square(box.ymax() - box.ymin()) +
+                                      CGAL::square(box.zmax() - box.zmin()));
+    internal::CloseStats close;
+    internal::CloseSurface(SeenFromBehind(given, sm),
+                           options.close_max_hole_fraction * diagonal, &sm,
+                           &close);
+    s.membrane_faces = close.membrane_faces;
+    s.membrane_area_mm2 = close.membrane_area_mm2;
+    s.closing_holes_filled = close.holes_filled;
+    s.closing_holes_left = close.holes_left;
+  }
   s.closed = CGAL::is_closed(sm);
-  if (s.closed && !PMP::is_outward_oriented(sm))
+  // CloseSurface orients the solid before adding the (orientation-free)
+  // two-sided membranes, which would confuse the test.
+  if (s.closed && s.membrane_faces == 0 && !PMP::is_outward_oriented(sm))
     PMP::reverse_face_orientations(sm);
   TriangleMesh out = internal::FromSurfaceMesh(sm);
   const MeshTopology topology = AnalyzeTopology(out);

@@ -18,6 +18,19 @@ struct MeshRepairOptions {
   int max_hole_edges = 60;
   // Faces involved in self-intersections are removed and the holes refilled.
   bool remove_self_intersections = true;
+  // Closing, last: membranes (open sheets seen from both sides: wings) are
+  // made two-sided, closed and of zero volume, and what is still open is
+  // filled and faired where the hole's border is at most this fraction of
+  // the bounding-box diagonal long; 0 closes nothing. Membranes are found by
+  // the input's vertex normals (the cloud's, facing the views that saw each
+  // point: densify's): between a quarter and three quarters of a sheet's
+  // vertices must be seen from behind. Without normals only holes are
+  // filled. On the 1600 px synthetic specimen (bench/mesh_quality_bench
+  // --close-fraction): from true depth the mesh comes out closed with area
+  // -0.9 % and volume -0.95 % of the truth (open, area -16 %, without); from
+  // the DAISY cloud area +2.8 % (-11.8 % without), still open (noise islands).
+  // A filled hole is a guess at unseen surface: the summary counts them.
+  double close_max_hole_fraction = 0.1;
 
   bool Check(std::string* error) const;
 };
@@ -30,6 +43,10 @@ struct MeshRepairSummary {
   size_t holes_left = 0;  // larger than max_hole_edges
   size_t self_intersections_found = 0;
   size_t self_intersections_left = 0;
+  size_t membrane_faces = 0;       // made two-sided by the closing
+  double membrane_area_mm2 = 0.0;  // one side
+  size_t closing_holes_filled = 0;
+  size_t closing_holes_left = 0;
   size_t output_faces = 0;
   bool closed = false;
   bool manifold = false;

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/mesh_topology.h"
+#include "mesh/mesh_measure.h"
 #include "mesh/mesh_simplify.h"
 #include "mesh/test_shapes.h"
 
@@ -46,6 +47,143 @@ TEST(MeshRepair, LeavesLargeOpeningsOpen) {
   EXPECT_FALSE(summary.closed);
   EXPECT_EQ(summary.holes_left, 1u);
   EXPECT_GT(AnalyzeTopology(repaired).border_edges, 0u);
+}
+
+// A unit sphere with the cap above z = 0.6 cut off: an opening of about 65
+// edges, more than max_hole_edges fills.
+TriangleMesh OpenSphere() {
+  TriangleMesh mesh = testing::IcoSphere(4);
+  std::vector<Eigen::Vector3i> kept;
+  for (const Eigen::Vector3i& f : mesh.faces)
+    if (mesh.vertices[f[0]].z() < 0.6f || mesh.vertices[f[1]].z() < 0.6f ||
+        mesh.vertices[f[2]].z() < 0.6f)
+      kept.push_back(f);
+  mesh.faces = kept;
+  RemoveUnusedVertices(&mesh);
+  return mesh;
+}
+
+TEST(MeshRepair, ClosingFillsHolesUnderTheBoundOnly) {
+  const TriangleMesh open = OpenSphere();
+  MeshRepairOptions options;
+  options.close_max_hole_fraction = 0.0;
+  MeshRepairSummary summary;
+  const TriangleMesh still_open = RepairMesh(open, options, &summary);
+  EXPECT_FALSE(summary.closed);
+  EXPECT_FALSE(MeasureMesh(still_open).has_volume);
+  // Border 2 pi 0.8 = 5.0 mm; bounding-box diagonal about 3.3 mm.
+  options.close_max_hole_fraction = 1.0;
+  const TriangleMesh bounded = RepairMesh(open, options, &summary);
+  EXPECT_FALSE(summary.closed);
+  EXPECT_EQ(summary.closing_holes_left, 1u);
+  EXPECT_FALSE(MeasureMesh(bounded).has_volume);
+  options.close_max_hole_fraction = 2.0;
+  const TriangleMesh closed = RepairMesh(open, options, &summary);
+  EXPECT_TRUE(summary.closed) << summary.Report();
+  EXPECT_EQ(summary.closing_holes_filled, 1u);
+  EXPECT_EQ(summary.membrane_faces, 0u);  // no normals: no membranes
+  const MeshMeasurements m = MeasureMesh(closed);
+  ASSERT_TRUE(m.has_volume) << m.volume_note;
+  // The faired patch continues the sphere: within 2% of the sphere.
+  const double sphere = 4.0 / 3.0 * M_PI;
+  EXPECT_NEAR(m.volume_mm3, sphere, 0.02 * sphere);
+  EXPECT_NEAR(m.area_mm2, 4.0 * M_PI, 0.02 * 4.0 * M_PI);
+}
+
+// Open components come back outward: a cap given inside out by the sign
+// of the volume it bounds (whatever the normals say), a flat sheet by the
+// given vertex normals (the cloud's, facing the cameras).
+TEST(MeshRepair, OrientsOpenComponentsOutward) {
+  TriangleMesh cap = OpenSphere();
+  for (Eigen::Vector3i& f : cap.faces) std::swap(f[1], f[2]);
+  cap.normals.clear();
+  for (const Eigen::Vector3f& v : cap.vertices) cap.normals.push_back(-v);
+  auto outward = [](const TriangleMesh& m) {
+    double sum = 0.0;  // face normals along the position (unit sphere)
+    for (const Eigen::Vector3i& f : m.faces) {
+      const Eigen::Vector3f& a = m.vertices[f[0]];
+      sum += (m.vertices[f[1]] - a).cross(m.vertices[f[2]] - a).dot(a);
+    }
+    return sum > 0.0;
+  };
+  ASSERT_FALSE(outward(cap));
+  EXPECT_TRUE(outward(RepairMesh(cap, MeshRepairOptions{}, nullptr)));
+
+  // 80 border edges: more than max_hole_edges, so the sheet is not filled.
+  constexpr int kN = 21;
+  TriangleMesh sheet;
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i) sheet.vertices.emplace_back(i, j, 0.0f);
+  for (int j = 0; j + 1 < kN; ++j) {
+    for (int i = 0; i + 1 < kN; ++i) {
+      const int a = j * kN + i;
+      sheet.faces.emplace_back(a, a + 1, a + kN + 1);
+      sheet.faces.emplace_back(a, a + kN + 1, a + kN);
+    }
+  }
+  for (float z : {1.0f, -1.0f}) {
+    sheet.normals.assign(sheet.vertices.size(), {0.0f, 0.0f, z});
+    const TriangleMesh out = RepairMesh(sheet, MeshRepairOptions{}, nullptr);
+    ASSERT_EQ(out.faces.size(), sheet.faces.size());
+    const Eigen::Vector3i& f = out.faces[0];
+    const Eigen::Vector3f n =
+        (out.vertices[f[1]] - out.vertices[f[0]])
+            .cross(out.vertices[f[2]] - out.vertices[f[0]]);
+    EXPECT_GT(n.z() * z, 0.0f) << "normals along z = " << z;
+  }
+}
+
+// A sphere of radius 1 and a flat 2 x 2 sheet above it at z = 3, with
+// vertex normals: the sphere's outward, the sheet's up, or alternating up
+// and down (seen from both sides, like a wing).
+TriangleMesh SphereAndSheet(bool two_sided) {
+  TriangleMesh mesh = testing::IcoSphere(3);
+  mesh.normals = mesh.vertices;
+  constexpr int kN = 21;  // 80 border edges: more than max_hole_edges
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i < kN; ++i) {
+      mesh.vertices.emplace_back(-1.0f + 2.0f * i / (kN - 1),
+                                 -1.0f + 2.0f * j / (kN - 1), 3.0f);
+      const bool down = two_sided && (i + j) % 2 == 1;
+      mesh.normals.emplace_back(0.0f, 0.0f, down ? -1.0f : 1.0f);
+    }
+  }
+  for (int j = 0; j + 1 < kN; ++j) {
+    for (int i = 0; i + 1 < kN; ++i) {
+      const int a = base + j * kN + i;
+      mesh.faces.emplace_back(a, a + 1, a + kN + 1);
+      mesh.faces.emplace_back(a, a + kN + 1, a + kN);
+    }
+  }
+  return mesh;
+}
+
+TEST(MeshRepair, MembraneSeenFromBothSidesIsClosedWithoutVolume) {
+  const TriangleMesh sphere = testing::IcoSphere(3);
+  const double sphere_area = sphere.SurfaceArea();
+  const double sphere_volume = SignedVolume(sphere);
+  MeshRepairOptions options;
+  options.close_max_hole_fraction = 1.0;
+  MeshRepairSummary summary;
+  const TriangleMesh wing = RepairMesh(SphereAndSheet(true), options, &summary);
+  EXPECT_TRUE(summary.closed) << summary.Report();
+  EXPECT_EQ(summary.membrane_faces, 800u);
+  EXPECT_NEAR(summary.membrane_area_mm2, 4.0, 1e-4);
+  const MeshMeasurements m = MeasureMesh(wing);
+  ASSERT_TRUE(m.has_volume) << m.volume_note;
+  // Both sides of the membrane count as surface; it holds no volume. The
+  // two corner triangles (all three vertices on the border) come off as
+  // slivers with the small components: 4 x 0.005 mm^2.
+  EXPECT_NEAR(m.area_mm2, sphere_area + 8.0 - 0.02, 1e-3);
+  EXPECT_NEAR(m.volume_mm3, sphere_volume, 1e-6 * sphere_volume);
+
+  // Seen from one side only, the sheet may be the top of an unseen volume:
+  // it stays open (its border, 8 mm, exceeds the hole bound), no volume.
+  const TriangleMesh cap = RepairMesh(SphereAndSheet(false), options, &summary);
+  EXPECT_FALSE(summary.closed) << summary.Report();
+  EXPECT_EQ(summary.membrane_faces, 0u);
+  EXPECT_FALSE(MeasureMesh(cap).has_volume);
 }
 
 TEST(MeshRepair, DetectsAndRemovesSelfIntersections) {

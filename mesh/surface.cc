@@ -195,6 +195,9 @@ TriangleMesh ReconstructSurface(const PointCloud& cloud,
     mesh = internal::AdvancingFrontSurface(cloud, options, s.spacing_mm);
     s.faces_before_trim = mesh.faces.size();
     internal::OrientComponentsByNormals(cloud, &mesh);
+    // The cloud's normals tell the repair which side each point was seen
+    // from (membranes are seen from both).
+    if (cloud.HasNormals()) mesh.normals = cloud.normals;
     RemoveUnusedVertices(&mesh);
   }
   Require(!mesh.faces.empty(), "surface reconstruction of ", source, " (",

@@ -1,0 +1,38 @@
+// Private to mesh/: closing an open, repaired surface (mesh_close.cc), the
+// last step of RepairMesh.
+#pragma once
+
+#include <cstddef>
+#include <set>
+
+#include "mesh/internal/cgal_mesh.h"
+
+namespace ento3d::internal {
+
+struct CloseStats {
+  size_t membrane_faces = 0;       // one-sided sheets made two-sided
+  double membrane_area_mm2 = 0.0;  // one side
+  size_t holes_filled = 0;
+  size_t holes_left = 0;  // longer than the bound, or the fill failed
+};
+
+// Membranes (wings): open sheets with outside behind them. A face is on a
+// membrane when a ray from it against its normal meets no surface, or meets
+// one from the front (a closed part's inward ray meets its far wall from
+// behind); only such faces connected to a border count, so the wall facing
+// a hole is not taken for a sheet, and only regions of which between a
+// quarter and three quarters of the vertices are in `seen_from_behind`
+// (points whose normal, facing the view that saw it, points against the
+// surface's): a sheet seen from one side only (a cap, a bowl) may hide a
+// volume and stays open, and a region seen almost only from behind is a
+// part the surface reconstruction turned inside out (a leg folded at its
+// root), not a sheet (doubling those inflated the legs by a third). Each
+// membrane becomes a separate closed component of zero volume (the sheet and a
+// reversed copy sharing the sheet's border), counting both sides of the
+// membrane in the area as the specimen's exterior does. What remains open is
+// filled (triangulated, refined, faired) where the hole's border is at most
+// `max_hole_mm` long.
+void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
+                  SurfaceMesh* sm, CloseStats* stats);
+
+}  // namespace ento3d::internal

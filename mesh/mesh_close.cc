@@ -1,0 +1,195 @@
+// Closing a repaired surface: membranes made two-sided, remaining holes
+// filled under a size bound (see internal/mesh_close.h).
+#include "mesh/internal/mesh_close.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <array>
+#include <cmath>
+#include <set>
+#include <vector>
+
+namespace ento3d::internal {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Face = SurfaceMesh::Face_index;
+using Halfedge = SurfaceMesh::Halfedge_index;
+using Vertex = SurfaceMesh::Vertex_index;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+// Faces whose inward ray leaves the surface or meets it from the front.
+std::vector<char> OutsideBehind(const SurfaceMesh& sm) {
+  std::vector<Face> faces(sm.faces().begin(), sm.faces().end());
+  std::vector<Vector3> normals(sm.num_faces());
+  for (Face f : faces) normals[f.idx()] = PMP::compute_face_normal(f, sm);
+  const Tree tree(sm.faces().begin(), sm.faces().end(), sm);
+  std::vector<char> outside(sm.num_faces(), 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (long i = 0; i < static_cast<long>(faces.size()); ++i) {
+    const Face f = faces[i];
+    const Halfedge h = sm.halfedge(f);
+    const Point3 c =
+        CGAL::centroid(sm.point(sm.source(h)), sm.point(sm.target(h)),
+                       sm.point(sm.target(sm.next(h))));
+    const Vector3& n = normals[f.idx()];
+    const auto hit = tree.first_intersection(Kernel::Ray_3(c, -n),
+                                             [f](Face g) { return g == f; });
+    outside[f.idx()] = !hit || normals[hit->second.idx()] * n > 0.0;
+  }
+  return outside;
+}
+
+// Regions of `outside` faces connected to a border edge, kept where enough
+// of their vertices were seen from behind.
+std::vector<char> Membranes(const SurfaceMesh& sm,
+                            const std::vector<char>& outside,
+                            const std::set<Point3>& seen_from_behind) {
+  constexpr double kMinBehindFraction = 0.25;
+  std::vector<char> membrane(sm.num_faces(), 0);
+  std::vector<char> visited(sm.num_faces(), 0);
+  for (Halfedge b : sm.halfedges()) {
+    if (!sm.is_border(b)) continue;
+    const Face seed = sm.face(sm.opposite(b));
+    if (!outside[seed.idx()] || visited[seed.idx()]) continue;
+    std::vector<Face> region = {seed}, stack = {seed};
+    visited[seed.idx()] = 1;
+    while (!stack.empty()) {
+      const Face f = stack.back();
+      stack.pop_back();
+      for (Halfedge h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+        const Face g = sm.face(sm.opposite(h));
+        if (g == SurfaceMesh::null_face() || visited[g.idx()] ||
+            !outside[g.idx()])
+          continue;
+        visited[g.idx()] = 1;
+        region.push_back(g);
+        stack.push_back(g);
+      }
+    }
+    std::set<Vertex> vertices;
+    for (Face f : region)
+      for (Vertex v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+        vertices.insert(v);
+    size_t behind = 0;
+    for (Vertex v : vertices) behind += seen_from_behind.count(sm.point(v));
+    const double fraction = double(behind) / vertices.size();
+    if (fraction < kMinBehindFraction || fraction > 1.0 - kMinBehindFraction)
+      continue;
+    for (Face f : region) membrane[f.idx()] = 1;
+  }
+  return membrane;
+}
+
+// The membrane faces and a reversed copy, sharing the vertices on the
+// membrane's border: a closed sheet of zero volume. Where an edge between
+// two border vertices crosses the membrane (a chord), four faces would share
+// it; the soup conversion splits it and the split is stitched back.
+SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
+  auto in = [&](Face f) {
+    return f != SurfaceMesh::null_face() && membrane[f.idx()];
+  };
+  std::vector<Point3> points;
+  std::vector<int> top(sm.num_vertices(), -1), bottom(sm.num_vertices(), -1);
+  std::vector<std::array<size_t, 3>> polygons;
+  auto index = [&](Vertex v, std::vector<int>& map) {
+    if (map[v.idx()] < 0) {
+      map[v.idx()] = static_cast<int>(points.size());
+      points.push_back(sm.point(v));
+    }
+    return size_t(map[v.idx()]);
+  };
+  for (Vertex v : sm.vertices()) {
+    bool border = false;
+    for (Halfedge h : CGAL::halfedges_around_target(v, sm))
+      border = border || (in(sm.face(h)) != in(sm.face(sm.opposite(h))));
+    if (border) bottom[v.idx()] = static_cast<int>(index(v, top));
+  }
+  for (Face f : sm.faces()) {
+    if (!membrane[f.idx()]) continue;
+    std::array<Vertex, 3> v;
+    int k = 0;
+    for (Vertex u : CGAL::vertices_around_face(sm.halfedge(f), sm)) v[k++] = u;
+    polygons.push_back({index(v[0], top), index(v[1], top), index(v[2], top)});
+    polygons.push_back(
+        {index(v[0], bottom), index(v[2], bottom), index(v[1], bottom)});
+  }
+  // Duplicates vertices where the membrane's border pinches.
+  PMP::orient_polygon_soup(points, polygons);
+  SurfaceMesh sheet;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, sheet);
+  PMP::stitch_borders(sheet);
+  // Pinches and chords leave slivers of a few faces (a corner triangle and
+  // its copy) as components of their own.
+  constexpr size_t kMinSheetFaces = 8;
+  PMP::keep_large_connected_components(sheet, kMinSheetFaces);
+  sheet.collect_garbage();
+  return sheet;
+}
+
+void FillHoles(double max_hole_mm, SurfaceMesh* sm, CloseStats* stats) {
+  std::vector<Halfedge> cycles;
+  PMP::extract_boundary_cycles(*sm, std::back_inserter(cycles));
+  for (Halfedge h : cycles) {
+    double length = 0.0;
+    for (Halfedge e : CGAL::halfedges_around_face(h, *sm))
+      length += std::sqrt(CGAL::squared_distance(sm->point(sm->source(e)),
+                                                 sm->point(sm->target(e))));
+    if (length > max_hole_mm) {
+      ++stats->holes_left;
+      continue;
+    }
+    std::vector<Face> faces;
+    std::vector<Vertex> vertices;
+    PMP::triangulate_refine_and_fair_hole(*sm, h, std::back_inserter(faces),
+                                          std::back_inserter(vertices));
+    ++stats->holes_filled;
+  }
+}
+
+}  // namespace
+
+void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
+                  SurfaceMesh* sm, CloseStats* stats) {
+  *stats = CloseStats();
+  sm->collect_garbage();
+  if (CGAL::is_closed(*sm) || sm->is_empty()) return;
+  const std::vector<char> membrane =
+      Membranes(*sm, OutsideBehind(*sm), seen_from_behind);
+  SurfaceMesh sheet;
+  std::vector<Face> doomed;
+  for (Face f : sm->faces()) {
+    if (!membrane[f.idx()]) continue;
+    doomed.push_back(f);
+    stats->membrane_area_mm2 += PMP::face_area(f, *sm);
+  }
+  stats->membrane_faces = doomed.size();
+  if (!doomed.empty()) {
+    sheet = TwoSided(*sm, membrane);
+    for (Face f : doomed) CGAL::Euler::remove_face(sm->halfedge(f), *sm);
+    PMP::duplicate_non_manifold_vertices(*sm);
+    sm->collect_garbage();
+  }
+  FillHoles(max_hole_mm, sm, stats);
+  if (CGAL::is_closed(*sm) && !sm->is_empty() && !PMP::is_outward_oriented(*sm))
+    PMP::reverse_face_orientations(*sm);
+  if (!sheet.is_empty()) CGAL::copy_face_graph(sheet, *sm);
+  sm->collect_garbage();
+}
+
+}  // namespace ento3d::internal
