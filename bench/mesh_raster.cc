@@ -71,7 +71,12 @@ cv::Mat RenderLambert(const TriangleMesh& mesh, const RasterCamera& camera) {
             ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) / area;
         const float w2 = 1.0f - w0 - w1;
         if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-        const float z = w0 * a.z() + w1 * b.z() + w2 * c.z();
+        // Back faces lose depth ties, so a two-sided sheet (a closed wing,
+        // both sides at one position) shows its front.
+        const float z_face = w0 * a.z() + w1 * b.z() + w2 * c.z();
+        const float z =
+            facing ? z_face
+                   : z_face - 1e-5f * std::max(1.0f, std::abs(z_face));
         float& best = depth.at<float>(y, x);
         if (z <= best) continue;
         best = z;
