@@ -75,8 +75,7 @@ cv::Mat RenderLambert(const TriangleMesh& mesh, const RasterCamera& camera) {
         // both sides at one position) shows its front.
         const float z_face = w0 * a.z() + w1 * b.z() + w2 * c.z();
         const float z =
-            facing ? z_face
-                   : z_face - 1e-5f * std::max(1.0f, std::abs(z_face));
+            facing ? z_face : z_face - 1e-5f * std::max(1.0f, std::abs(z_face));
         float& best = depth.at<float>(y, x);
         if (z <= best) continue;
         best = z;

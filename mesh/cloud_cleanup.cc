@@ -91,7 +91,6 @@ PclCloud::Ptr RemoveStatisticalOutliers(const PclCloud::Ptr& cloud,
   tree.setInputCloud(cloud);
   const long n = static_cast<long>(cloud->size());
   std::vector<float> mean(n, 0.0f);
-  std::vector<std::vector<int>> neighbours(n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads( \
     options.num_threads > 0 ? options.num_threads : omp_get_max_threads())
   for (long i = 0; i < n; ++i) {
@@ -102,9 +101,6 @@ PclCloud::Ptr RemoveStatisticalOutliers(const PclCloud::Ptr& cloud,
     double sum = 0.0;
     for (int j = 1; j < found; ++j) sum += std::sqrt(squared[j]);
     mean[i] = found > 1 ? static_cast<float>(sum / (found - 1)) : 0.0f;
-    index.erase(index.begin());
-    index.resize(std::max(found - 1, 0));
-    neighbours[i] = std::move(index);
   }
   double sum = 0.0, sum2 = 0.0;
   for (float d : mean) {
@@ -116,13 +112,20 @@ PclCloud::Ptr RemoveStatisticalOutliers(const PclCloud::Ptr& cloud,
   const double threshold = mu + options.statistical_std_ratio * sigma;
   PclCloud::Ptr out(new PclCloud);
   out->points.reserve(cloud->size());
+  // The few rejected points are queried again rather than every point's
+  // neighbours kept (k ints per point: 128 MB for 2 million at k = 16).
   std::vector<float> around;
+  std::vector<int> index(k + 1);
+  std::vector<float> squared(k + 1);
   for (long i = 0; i < n; ++i) {
     bool keep = mean[i] <= threshold;
-    if (!keep && options.statistical_local_ratio > 0.0 &&
-        !neighbours[i].empty()) {
+    const int found =
+        keep || options.statistical_local_ratio <= 0.0
+            ? 0
+            : tree.nearestKSearch(cloud->points[i], k + 1, index, squared);
+    if (found > 1) {
       around.clear();
-      for (int j : neighbours[i]) around.push_back(mean[j]);
+      for (int j = 1; j < found; ++j) around.push_back(mean[index[j]]);
       std::nth_element(around.begin(), around.begin() + around.size() / 2,
                        around.end());
       keep = mean[i] <=

@@ -41,7 +41,9 @@ struct CloudCleanupOptions {
   // 0.92 / 0.69 / 0.62 / 0.61 / 0.67 ground px, area of body, legs and
   // antennae +98 / +28 / +14 / +6 / +0.5 % (roughness at the points'
   // spacing) and leg completeness 99.7 / 99.5 / 99.2 / 98.1 / 92.9 %: 256
-  // starts to flatten the legs.
+  // starts to flatten the legs. (The k = 0 entry was taken at voxel 0.5 px,
+  // the sweep with CGAL's jet smoothing, which this fit replaced; at k = 128
+  // this fit measured the same 0.61 px and +6.1 %.)
   int smooth_k = 128;
   // Neighbours used to estimate normals where the cloud has none.
   int normal_k = 16;
