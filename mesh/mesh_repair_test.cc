@@ -133,6 +133,42 @@ TEST(MeshRepair, OrientsOpenComponentsOutward) {
   }
 }
 
+// An open tube (radius 1, length 6, 64 segments: its ends exceed
+// max_hole_edges) given inside out and without normals: the rays against
+// its faces meet its far wall, so it comes back outward.
+TEST(MeshRepair, OrientsAnOpenTubeByRays) {
+  constexpr int kSegments = 64, kRings = 30;
+  TriangleMesh tube;
+  for (int r = 0; r <= kRings; ++r)
+    for (int s = 0; s < kSegments; ++s) {
+      const double a = 2.0 * M_PI * s / kSegments;
+      tube.vertices.emplace_back(std::cos(a), std::sin(a), 6.0 * r / kRings);
+    }
+  for (int r = 0; r < kRings; ++r)
+    for (int s = 0; s < kSegments; ++s) {
+      const int a = r * kSegments + s;
+      const int b = r * kSegments + (s + 1) % kSegments;
+      tube.faces.emplace_back(a, a + kSegments, b);  // facing the axis
+      tube.faces.emplace_back(b, a + kSegments, b + kSegments);
+    }
+  auto outward = [](const TriangleMesh& m) {
+    double sum = 0.0;  // face normals along the radius
+    for (const Eigen::Vector3i& f : m.faces) {
+      const Eigen::Vector3f& a = m.vertices[f[0]];
+      const Eigen::Vector3f n =
+          (m.vertices[f[1]] - a).cross(m.vertices[f[2]] - a);
+      sum += n.dot(Eigen::Vector3f(a.x(), a.y(), 0.0f));
+    }
+    return sum;
+  };
+  ASSERT_LT(outward(tube), 0.0);
+  MeshRepairOptions options;
+  options.close_max_hole_fraction = 0.0;
+  const TriangleMesh out = RepairMesh(tube, options, nullptr);
+  ASSERT_EQ(out.faces.size(), tube.faces.size());
+  EXPECT_GT(outward(out), 0.0);
+}
+
 // A sphere of radius 1 and a flat 2 x 2 sheet above it at z = 3, with
 // vertex normals: the sphere's outward, the sheet's up, or alternating up
 // and down (seen from both sides, like a wing).
