@@ -116,12 +116,13 @@ TEST(FocusSweepTest, OracleFusionOfTheDefaultSweepIsSharp) {
       CompareImages(oracle, truth, reference.mask, ImageMetricsOptions());
   const ImageScores middle =
       CompareImages(one, truth, reference.mask, ImageMetricsOptions());
-  // Measured 30.2 dB here (f/8): what is left are halos of far defocused
-  // occluders (legs in front of the body) and resampling under the up to
-  // 24 % magnification change of the sweep, not points out of focus.
-  EXPECT_GE(best.psnr_db, 28.0);
+  // Measured 33.3 dB here (f/8), and 25.5 dB for the middle slice alone:
+  // what is left are halos of far defocused occluders (legs in front of
+  // the body) and resampling under the up to 24 % magnification change of
+  // the sweep, not points out of focus.
+  EXPECT_GE(best.psnr_db, 32.0);
 
-  EXPECT_LT(middle.psnr_db, best.psnr_db - 8);
+  EXPECT_LT(middle.psnr_db, best.psnr_db - 6);
 }
 
 }  // namespace

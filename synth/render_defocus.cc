@@ -153,7 +153,14 @@ cv::Mat ApplyDefocus(const cv::Mat& sharp, const cv::Mat& depth_mm,
       const int window = static_cast<int>(std::ceil(tile_reach + 0.5f));
       const float zp = z[p], rp = r[p];
       const bool p_is_background = rp < 0;
-      float sum[3] = {0, 0, 0}, weight = 0;
+      // p's own circle: how much of the background its cone of rays sees
+      // past the specimen (0 inside the specimen's silhouette).
+      const float rp_own = std::max(rp, 0.5f);
+      const float own_inverse_area =
+          p_is_background
+              ? 0.0f
+              : inverse_area[static_cast<size_t>(rp_own * kRadiusSteps)];
+      float sum[3] = {0, 0, 0}, weight = 0, background_share = 0;
       for (int qy = std::max(0, y - window);
            qy <= std::min(height - 1, y + window); ++qy) {
         const float dy = static_cast<float>(qy - y);
@@ -161,8 +168,15 @@ cv::Mat ApplyDefocus(const cv::Mat& sharp, const cv::Mat& depth_mm,
         for (int qx = std::max(0, x - window);
              qx <= std::min(width - 1, x + window); ++qx) {
           const size_t q = row + qx;
-          if (r[q] < 0) continue;  // background: added below
           const float dx = static_cast<float>(qx - x);
+          if (r[q] < 0) {  // background: added below
+            if (!p_is_background) {
+              const float d = std::sqrt(dx * dx + dy * dy);
+              background_share +=
+                  std::max(0.0f, Coverage(rp_own, d)) * own_inverse_area;
+            }
+            continue;
+          }
           const float rq = std::max(r[q], 0.5f);
           const float d2 = dx * dx + dy * dy;
           if (d2 >= (rq + 0.5f) * (rq + 0.5f)) continue;
@@ -183,13 +197,25 @@ cv::Mat ApplyDefocus(const cv::Mat& sharp, const cv::Mat& depth_mm,
         }
       }
       cv::Vec3f& o = out.at<cv::Vec3f>(y, x);
-      if (weight >= 1.0f) {
-        for (int k = 0; k < 3; ++k) o[k] = sum[k] / weight;
+      if (p_is_background) {
+        if (weight >= 1.0f) {
+          for (int k = 0; k < 3; ++k) o[k] = sum[k] / weight;
+        } else {
+          // The specimen's light covers only part of p: the background
+          // fills the rest.
+          for (int k = 0; k < 3; ++k) {
+            o[k] = sum[k] + (1.0f - weight) * background[k];
+          }
+        }
       } else {
-        // The specimen's light covers only part of p: the background fills
-        // the rest.
+        // A specimen pixel sees the background only through the part of its
+        // own circle that lies outside the silhouette. The light its
+        // neighbours do not bring (those just behind it on a slanted
+        // surface are attenuated) is the surface's, not the background's:
+        // filling it with background brightened every defocused surface.
+        const float b = std::min(1.0f, background_share);
         for (int k = 0; k < 3; ++k) {
-          o[k] = sum[k] + (1.0f - weight) * background[k];
+          o[k] = (1.0f - b) * sum[k] / weight + b * background[k];
         }
       }
     }

@@ -99,6 +99,39 @@ TEST(DefocusTest, SharpForegroundHidesBlurredBackground) {
   }
 }
 
+TEST(DefocusTest, DefocusedSlantedSurfaceKeepsItsColour) {
+  // A uniform surface filling the frame, slanted (depth rising along x) and
+  // far out of focus: blur must not change its colour. The neighbours just
+  // behind each pixel are attenuated by the occlusion rule; that share of
+  // the light is the surface's, not the (black) background's, which used
+  // to fill it and brighten or darken every defocused surface.
+  const int size = 96;
+  cv::Mat sharp(size, size, CV_32FC3, cv::Scalar(0.2, 0.4, 0.6));
+  cv::Mat depth(size, size, CV_32F);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) depth.at<float>(y, x) = 110.0f + 0.05f * x;
+  }
+  DefocusOptions o;
+  o.focus_distance_mm = 100;  // circles of confusion 7-8 px wide
+  const cv::Mat blurred = ApplyDefocus(sharp, depth, 1000, o, {0, 0, 0});
+  ASSERT_GT(CircleOfConfusionPx(110, 1000, o), 6.0);
+  for (int y = 0; y < size; y += 7) {
+    for (int x = 0; x < size; x += 7) {
+      const cv::Vec3f c = blurred.at<cv::Vec3f>(y, x);
+      EXPECT_NEAR(c[0], 0.2f, 1e-4) << x << "," << y;
+      EXPECT_NEAR(c[2], 0.6f, 1e-4) << x << "," << y;
+    }
+  }
+  // Next to the silhouette of a defocused square, the background does show
+  // through (the cone of rays of its edge pixels passes beside it).
+  cv::Mat square_depth(size, size, CV_32F, cv::Scalar(0.0f));
+  square_depth(cv::Rect(24, 24, 48, 48)).setTo(110.0f);
+  const cv::Mat edge = ApplyDefocus(sharp, square_depth, 1000, o, {0, 0, 0});
+  EXPECT_LT(edge.at<cv::Vec3f>(48, 24)[2], 0.5f);          // on the edge
+  EXPECT_NEAR(edge.at<cv::Vec3f>(48, 48)[2], 0.6f, 1e-4);  // inside
+  EXPECT_GT(edge.at<cv::Vec3f>(48, 22)[2], 0.05f);         // spread outside
+}
+
 TEST(DefocusTest, RenderedSpecimenBlursAwayFromTheFocalPlane) {
   const Specimen specimen = MakeSpecimen({});
   const SpecimenRenderer renderer(specimen, {});
