@@ -10,6 +10,12 @@
 //                  [--height 480] [--slices 0] [--step MM] [--runs 3]
 //                  [--align rail|rail-ecc|ecc] [--no-enfuse]
 //                  [--no-speed] [--speed-only] [--dump DIR]
+//                  [--gain none|global|smooth] [--median N]
+//                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
+//                  [--levels L] [--halo-distance D] [--keep-ratio R]
+//                  [--trim-radius PX]
+//   --gain ... --trim-radius: stacking and masking options other than the
+//               defaults
 //   --dump DIR: write each view's fused image, the oracle's, and its mask
 //               errors (red: false specimen, blue: missed) there
 //   stacking_bench --stack-only SLICE_DIR  (internal: one view, for RSS)
@@ -68,6 +74,12 @@ struct Args {
   std::string align = "rail";
   std::string stack_only;
   fs::path dump;  // write the fused images and mask pictures here
+  // The stacking options of "ento3d stack", changed by --gain, --median,
+  // --slice-sigma, --presmooth, --window-sigma and --levels to compare
+  // settings.
+  StackViewOptions stack;
+  // The masking options, changed by --keep-ratio and --trim-radius.
+  MaskOptions mask;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -109,6 +121,29 @@ Args ParseArgs(int argc, char** argv) {
       a.dump = next();
     else if (k == "--stack-only")
       a.stack_only = next();
+    else if (k == "--gain") {
+      const std::string g = next();
+      Require<OptionError>(g == "none" || g == "global" || g == "smooth",
+                           "--gain ", g, ": use none, global or smooth");
+      a.stack.gain = g == "none"     ? GainModel::kNone
+                     : g == "global" ? GainModel::kGlobal
+                                     : GainModel::kSmooth;
+    } else if (k == "--median")
+      a.stack.fusion.median_size = std::stoi(next());
+    else if (k == "--slice-sigma")
+      a.stack.fusion.slice_sigma = std::stod(next());
+    else if (k == "--presmooth")
+      a.stack.fusion.focus.presmooth_sigma = std::stod(next());
+    else if (k == "--window-sigma")
+      a.stack.fusion.focus.window_sigma = std::stod(next());
+    else if (k == "--levels")
+      a.stack.fusion.max_levels = std::stoi(next());
+    else if (k == "--halo-distance")
+      a.stack.fusion.background_distance = std::stod(next());
+    else if (k == "--keep-ratio")
+      a.mask.outline_keep_ratio = std::stod(next());
+    else if (k == "--trim-radius")
+      a.mask.outline_trim_radius = std::stoi(next());
     else
       throw OptionError("stacking_bench: unknown argument " + k);
   }
@@ -340,7 +375,7 @@ void QualityTable(const fs::path& folder, const Args& args) {
         ReadImage(folder / "truth" / "labels" / (name + ".png"),
                   ImageReadMode::kUnchanged);
     const double mp = files.size() * truth.total() / 1e6;
-    StackViewOptions options;
+    StackViewOptions options = args.stack;
     if (args.align != "ecc") {
       options.align.rail =
           ReadRailGeometry(folder, name, static_cast<int>(files.size()));
@@ -374,7 +409,7 @@ void QualityTable(const fs::path& folder, const Args& args) {
       if (!best.empty()) WriteImage(args.dump / (name + "_oracle.png"), best);
     }
 
-    MaskOptions mask_options;
+    const MaskOptions& mask_options = args.mask;
     const MaskResult m =
         ComputeSpecimenMask(result.fusion.image, result.fusion.focus_ratio,
                             cv::Mat(), mask_options);
@@ -419,8 +454,7 @@ void QualityTable(const fs::path& folder, const Args& args) {
       const cv::Mat mask = ReadImage(
           folder / "truth" / "masks" / (name + ".png"), ImageReadMode::kGray);
       const Clock::time_point start = Clock::now();
-      const StackViewResult r =
-          StackSliceFiles(files, StackViewOptions(), &shared);
+      const StackViewResult r = StackSliceFiles(files, args.stack, &shared);
       reuse.seconds.push_back(SecondsSince(start));
       reuse.input_mp = files.size() * truth.total() / 1e6;
       Score(r.fusion.image, truth, mask, &reuse);

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "stacking/background_model.h"
 #include "stacking/laplacian_pyramid.h"
 
 namespace ento3d {
@@ -38,6 +40,26 @@ cv::Mat FlatAreaWeight(const cv::Mat& confidence, double guard_px) {
   cv::Mat full;
   cv::resize(flat, full, confidence.size(), 0, 0, cv::INTER_LINEAR);
   return full;
+}
+
+// Per-pixel RMS colour distance (grey levels) of a slice, smoothed a little
+// against noise, to the background model.
+void BackgroundDistanceInto(const cv::Mat& image, const cv::Mat& background,
+                            cv::Mat* distance) {
+  cv::Mat smooth;  // not thread_local: the loop below reads it from threads
+  cv::GaussianBlur(image, smooth, cv::Size(), 1.0, 1.0, cv::BORDER_REFLECT);
+  distance->create(image.size(), CV_32F);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < image.rows; ++y) {
+    const float* s = smooth.ptr<float>(y);
+    const float* b = background.ptr<float>(y);
+    float* d = distance->ptr<float>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      const float e0 = s[3 * x] - b[3 * x], e1 = s[3 * x + 1] - b[3 * x + 1],
+                  e2 = s[3 * x + 2] - b[3 * x + 2];
+      d[x] = std::sqrt((e0 * e0 + e1 * e1 + e2 * e2) / 3.0f);
+    }
+  }
 }
 
 void CheckSlice(const cv::Mat& image, const cv::Mat& valid, cv::Size size,
@@ -81,6 +103,16 @@ bool FusionOptions::Check(std::string* error) const {
   }
   if (max_levels < 1 || max_levels > 16) {
     *error = StrCat("fusion.max_levels = ", max_levels, ": use 1 to 16");
+    return false;
+  }
+  if (!(background_distance >= 0 && background_distance <= 100)) {
+    *error = StrCat("fusion.background_distance = ", background_distance,
+                    ": use 0 (off) to 100 grey levels");
+    return false;
+  }
+  if (!(background_tolerance > 0 && background_tolerance <= 50)) {
+    *error = StrCat("fusion.background_tolerance = ", background_tolerance,
+                    ": use a positive value up to 50 grey levels");
     return false;
   }
   return true;
@@ -145,9 +177,34 @@ FusionResult FuseStack(const SliceSource& source,
   cv::Mat best_index(size, CV_8U, cv::Scalar(source.reference));
   std::vector<double> noise;
   cv::Mat image, valid, gray, focus;
+  bool suppress_halos = options.background_distance > 0;
+  // The background model, each slice's distance to it, the least distance
+  // over the slices and that of the sharpest slice.
+  cv::Mat background, distance, min_distance, best_distance;
   for (int k = 0; k < n; ++k) {
     source.get(k, &image, &valid);
     CheckSlice(image, valid, size, k);
+    if (suppress_halos && k == 0) {
+      cv::Mat image8;
+      image.convertTo(image8, CV_8UC3);
+      const BackgroundModel model =
+          FitBackgroundModel(image8, cv::Mat(), BackgroundModelOptions());
+      background = model.colour;
+      // A border that a smooth field does not fit (texture, clutter, a
+      // close-up without background) is no background to show through.
+      const double sigma = std::max(
+          {model.noise_sigma[0], model.noise_sigma[1], model.noise_sigma[2]});
+      suppress_halos = sigma <= 0.5 * options.background_distance;
+      min_distance.create(size, CV_32F);
+      min_distance.setTo(std::numeric_limits<float>::max());
+      best_distance = min_distance.clone();
+    }
+    if (suppress_halos) {
+      BackgroundDistanceInto(image, background, &distance);
+      if (!valid.empty())
+        distance.setTo(std::numeric_limits<float>::max(), valid == 0);
+      cv::min(min_distance, distance, min_distance);
+    }
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
     noise.push_back(EstimateNoiseSigma(gray));
     FocusMeasureInto(gray, options.focus, &focus);
@@ -155,12 +212,15 @@ FusionResult FuseStack(const SliceSource& source,
     for (int y = 0; y < size.height; ++y) {
       const float* f = focus.ptr<float>(y);
       const uchar* v = valid.empty() ? nullptr : valid.ptr<uchar>(y);
+      const float* d = suppress_halos ? distance.ptr<float>(y) : nullptr;
+      float* best_d = suppress_halos ? best_distance.ptr<float>(y) : nullptr;
       float* best = best_focus.ptr<float>(y);
       uchar* index = best_index.ptr<uchar>(y);
       for (int x = 0; x < size.width; ++x) {
         if ((v == nullptr || v[x]) && f[x] > best[x]) {
           best[x] = f[x];
           index[x] = static_cast<uchar>(k);
+          if (d != nullptr) best_d[x] = d[x];
         }
       }
     }
@@ -189,6 +249,31 @@ FusionResult FuseStack(const SliceSource& source,
   cv::Mat flat;
   if (options.flat_slice_sigma > 0) {
     flat = FlatAreaWeight(confidence, options.flat_guard_px);
+  }
+  // Where the background shows (some slice within background_distance of
+  // the model) and either no focus says specimen or the sharpest slice
+  // shows background too (next to a sharp edge, whose focus spills over):
+  // the share of the weights that goes to the cleanest slices, rising from
+  // 0 at background_distance to 1 at half of it.
+  cv::Mat clean_share;
+  if (suppress_halos) {
+    const float full = static_cast<float>(0.5 * options.background_distance);
+    auto visible = [full](float d) {
+      return std::clamp((2.0f * full - d) / full, 0.0f, 1.0f);
+    };
+    clean_share.create(size, CV_32F);
+    for (int y = 0; y < size.height; ++y) {
+      const float* d = min_distance.ptr<float>(y);
+      const float* d_best = best_distance.ptr<float>(y);
+      const float* c = confidence.ptr<float>(y);
+      float* share = clean_share.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x) {
+        const float sharp_is_background = visible(d_best[x]);
+        share[x] = visible(d[x]) * (1.0f - c[x] * (1.0f - sharp_is_background));
+      }
+    }
+    result.background_fraction =
+        static_cast<double>(cv::countNonZero(clean_share > 0.5f)) / size.area();
   }
   result.select_seconds = SecondsSince(start);
 
@@ -225,9 +310,26 @@ FusionResult FuseStack(const SliceSource& source,
         max_weight = std::max(max_weight, w[x]);
       }
     }
-    if (max_weight < 1e-4f) continue;
+    if (max_weight < 1e-4f && !suppress_halos) continue;
     source.get(k, &image, &valid);
     CheckSlice(image, valid, size, k);
+    if (suppress_halos) {
+      BackgroundDistanceInto(image, background, &distance);
+      const float inverse_tolerance =
+          static_cast<float>(1.0 / options.background_tolerance);
+#pragma omp parallel for schedule(static)
+      for (int y = 0; y < size.height; ++y) {
+        const float* d = distance.ptr<float>(y);
+        const float* d_min = min_distance.ptr<float>(y);
+        const float* share = clean_share.ptr<float>(y);
+        float* w = weight.ptr<float>(y);
+        for (int x = 0; x < size.width; ++x) {
+          if (share[x] <= 0) continue;
+          const float t = (d[x] - d_min[x]) * inverse_tolerance;
+          w[x] = (1.0f - share[x]) * w[x] + share[x] * std::exp(-0.5f * t * t);
+        }
+      }
+    }
     if (!valid.empty()) weight.setTo(0, valid == 0);
     BuildLaplacianPyramidInto(image, levels, &bands, &scratch);
     BuildGaussianPyramidInto(weight, levels, &weights);

@@ -7,7 +7,9 @@
 //      slice is picked for its noise;
 //   2. Laplacian-pyramid blend of the slices with weights that are narrow
 //      Gaussians in slice index around that map (colours come from the input
-//      slices; no sharpening, so the flat background gains no noise).
+//      slices; no sharpening, so the flat background gains no noise); where
+//      the background shows through, the slices that show it cleanest (no
+//      dark halo of defocused parts around the specimen).
 #pragma once
 
 #include <functional>
@@ -20,21 +22,36 @@
 namespace ento3d {
 
 struct FusionOptions {
-  FocusMeasureOptions focus;
+  // Less pre-smoothing than the measure's own default (0.8, which the
+  // alignment's texture masks keep): tells apart slices one rail step apart,
+  // whose blur differs by about a pixel.
+  FocusMeasureOptions focus = {/*presmooth_sigma=*/0.5, /*window_sigma=*/2.0};
   // Side of the median filter applied to the best-slice index (odd; 1 off).
-  int median_size = 5;
+  int median_size = 3;
   // Focus below this multiple of the noise floor is no evidence of a sharp
   // slice; such pixels take the slice of confident pixels around them.
   double confidence_ratio = 4.0;
   // Width of the blend around the chosen slice, in slices: ~0.5 picks one
   // slice, larger mixes neighbours (smoother transitions between slices).
-  double slice_sigma = 0.6;
+  double slice_sigma = 0.7;
   // In flat areas far from any texture (beyond flat_guard_px), slices are
   // averaged over this width in slices to reduce noise; 0 disables it.
   double flat_slice_sigma = 2.0;
   double flat_guard_px = 32.0;
-  // Most pyramid levels of the blend.
-  int max_levels = 8;
+  // Most pyramid levels of the blend. Few: a coarse level mixes the slices'
+  // low frequencies over 2^levels pixels, and next to the specimen those
+  // differ (a defocused part darkens the background around it), which
+  // leaves haloes; 3 hides the seams between slices all the same.
+  int max_levels = 3;
+  // Halo suppression: a pixel without focus evidence where some slice shows
+  // the plain background (within background_distance grey levels of the
+  // background model, fitted on slice 0) takes the slices that show it
+  // cleanest, instead of the slice of the specimen next to it, in which
+  // the specimen's other, defocused parts darken it. Weights fall off as
+  // exp(-((d_k - d_min) / background_tolerance)^2 / 2) in the distance d_k
+  // of slice k. Off: background_distance = 0.
+  double background_distance = 8.0;
+  double background_tolerance = 2.0;
 
   bool Check(std::string* error) const;
 };
@@ -58,10 +75,11 @@ struct FusionResult {
   cv::Mat index;           // CV_16U the same, rounded (coarse depth)
   cv::Mat focus_ratio;     // CV_32F best focus / noise floor (>1: above noise)
   double noise_sigma = 0;  // estimated in the slices, grey levels
-  double confident_fraction = 0;  // pixels with focus evidence
-  int levels = 0;                 // pyramid levels used
-  double select_seconds = 0;      // pass 1
-  double blend_seconds = 0;       // pass 2
+  double confident_fraction = 0;   // pixels with focus evidence
+  double background_fraction = 0;  // pixels blended by halo suppression
+  int levels = 0;                  // pyramid levels used
+  double select_seconds = 0;       // pass 1
+  double blend_seconds = 0;        // pass 2
 };
 
 // Throws OptionError for bad options, Error for a source without slices or

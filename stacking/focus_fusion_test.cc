@@ -1,6 +1,8 @@
 #include "stacking/focus_fusion.h"
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -102,6 +104,67 @@ TEST(FocusFusion, FlatAreasAreFilledFromConfidentPixels) {
   const cv::Mat filled = FillByConfidence(values, weights, 0);
   EXPECT_NEAR(filled.at<float>(32, 4), 5, 0.01);
   EXPECT_NEAR(filled.at<float>(32, 60), 5, 0.5);
+}
+
+// A dark textured patch over a plain background, sharp or blurred (its
+// light and its coverage spread alike, as defocus does).
+void AddPatch(const cv::Rect& rect, double blur_sigma, uint64_t seed,
+              cv::Mat* image) {
+  cv::Mat colour(image->size(), CV_32FC3, cv::Scalar(0, 0, 0));
+  cv::Mat alpha(image->size(), CV_32F, cv::Scalar(0));
+  cv::Mat texture(rect.size(), CV_32FC3);
+  cv::RNG rng(seed);
+  rng.fill(texture, cv::RNG::UNIFORM, 30, 110);
+  texture.copyTo(colour(rect));
+  alpha(rect).setTo(1.0f);
+  if (blur_sigma > 0) {
+    cv::GaussianBlur(colour, colour, cv::Size(), blur_sigma);
+    cv::GaussianBlur(alpha, alpha, cv::Size(), blur_sigma);
+  }
+  cv::Mat alpha3;
+  cv::merge(std::vector<cv::Mat>{alpha, alpha, alpha}, alpha3);
+  *image = image->mul(cv::Scalar(1, 1, 1) - alpha3) + colour;
+}
+
+TEST(FocusFusion, BackgroundNextToTheSpecimenHasNoHaloOfOtherSlices) {
+  // Slice 0 has the small patch P in focus and the large patch Q blurred;
+  // slice 1 the reverse. Right of P, the background is clean in slice 0
+  // but darkened by P's blur in slice 1, which Q's many confident pixels
+  // would otherwise make the slice of the whole gap.
+  const cv::Size size(160, 100);
+  const cv::Rect p(30, 40, 20, 20), q(80, 10, 60, 80);
+  std::vector<cv::Mat> slices(2);
+  for (int k = 0; k < 2; ++k) {
+    slices[k] = cv::Mat(size, CV_32FC3, cv::Scalar(200, 200, 200));
+    AddPatch(p, k == 0 ? 0 : 5, 1, &slices[k]);
+    AddPatch(q, k == 1 ? 0 : 5, 2, &slices[k]);
+    cv::Mat noise(size, CV_32FC3);
+    cv::RNG(10 + k).fill(noise, cv::RNG::NORMAL, 0, 1.0);
+    slices[k] += noise;
+  }
+  SliceSource source;
+  source.count = 2;
+  source.size = size;
+  source.get = [&](int k, cv::Mat* image, cv::Mat* valid) {
+    *image = slices[k].clone();
+    valid->release();
+  };
+  const cv::Rect gap(53, 40, 10, 20);  // 3 to 13 pixels right of P
+  auto gap_error = [&](const FusionOptions& options) {
+    const FusionResult fused = FuseStack(source, options);
+    cv::Mat image;
+    fused.image(gap).convertTo(image, CV_32FC3);
+    return cv::norm(image - cv::Scalar(200, 200, 200), cv::NORM_L1) /
+           (3.0 * gap.area());
+  };
+  FusionOptions options;
+  const double with = gap_error(options);
+  options.background_distance = 0;  // halo suppression off
+  const double without = gap_error(options);
+  std::printf("gap error %.2f grey levels (%.2f without halo suppression)\n",
+              with, without);
+  EXPECT_LT(with, 2.0);
+  EXPECT_GT(without, 2 * with);
 }
 
 TEST(FocusFusion, RejectsBadOptions) {

@@ -215,12 +215,15 @@ bool MaskOptions::Check(std::string* error) const {
   if (valley_radius < 0 || valley_radius > 10 ||
       !(valley_ratio >= 0 && valley_ratio < 1) ||
       !(outline_keep_ratio >= 0 && outline_keep_ratio < 1) ||
-      outline_trim_radius < 1 || outline_trim_radius > 10) {
+      outline_trim_radius < 1 || outline_trim_radius > 10 ||
+      outline_trim_passes < 0 || outline_trim_passes > 10) {
     *error = StrCat("mask.valley_radius = ", valley_radius,
                     ", valley_ratio = ", valley_ratio,
                     ", outline_trim_radius = ", outline_trim_radius,
                     ", outline_keep_ratio = ", outline_keep_ratio,
-                    ": use radii 0..10 (trim 1..10) and a ratio in [0, 1)");
+                    ", outline_trim_passes = ", outline_trim_passes,
+                    ": use radii 0..10 (trim 1..10), a ratio in [0, 1) and "
+                    "0..10 passes");
     return false;
   }
   if (guided_radius < 0 || guided_radius > 20 || !(guided_epsilon > 0)) {
@@ -321,8 +324,14 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
     // edge, but never removes seeds nor adds pixels without evidence.
     mask = ((q > 0.5f) & grow) | seed | (mask & (q > 0.25f));
   }
-  TrimMixedOutline(result.evidence, options.outline_trim_radius,
-                   options.outline_keep_ratio, &mask);
+  // Until no outline pixel is mixed: the guided filter and the growth can
+  // leave two layers of mixed pixels, the inner one hidden from one pass.
+  for (int pass = 0; pass < options.outline_trim_passes; ++pass) {
+    if (TrimMixedOutline(result.evidence, options.outline_trim_radius,
+                         options.outline_keep_ratio, &mask) == 0) {
+      break;
+    }
+  }
   result.mask = mask;
   result.specimen_fraction =
       static_cast<double>(cv::countNonZero(mask)) / mask.total();

@@ -46,6 +46,11 @@ struct MaskOptions {
   // only): when the specimen covers most of it.
   int outline_trim_radius = 1;
   double outline_keep_ratio = 0.5;
+  // Trimming repeats, peeling one layer of mixed pixels each time, until
+  // none is left or this many passes (0: no trimming). A pixel at least
+  // half as strong as every mask pixel around it is never peeled, so thin
+  // legs stay.
+  int outline_trim_passes = 3;
   // Holes in the mask are filled when their mean evidence reaches this (a
   // tinted translucent membrane) or they are smaller than max_hole_px.
   double hole_fill_distance = 1.6;

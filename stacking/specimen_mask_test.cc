@@ -1,5 +1,7 @@
 #include "stacking/specimen_mask.h"
 
+#include <cstdio>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -100,6 +102,39 @@ TEST(SpecimenMask, KeepsThinLegsAntennaeAndTranslucentWings) {
   EXPECT_GT(Recall(r.mask, s.leg), 0.9);
   EXPECT_GT(Recall(r.mask, s.antenna), 0.9);
   EXPECT_GT(Recall(r.mask, s.wing), 0.9);
+}
+
+TEST(SpecimenMask, OutlineFollowsPixelCentresNotMixedPixels) {
+  // A dark disc and a 3-pixel bar, rendered at 8x and averaged down, then
+  // softened like a sensor's low-pass: two rings of mixed pixels around
+  // them. The mask keeps a pixel when the shape covers its centre (as the
+  // synthetic truth masks are drawn), so each mixed ring must be peeled.
+  const int s = 8;
+  cv::Mat fine(kSize.height * s, kSize.width * s, CV_32FC3);
+  cv::resize(Background(), fine, fine.size(), 0, 0, cv::INTER_LINEAR);
+  cv::Mat truth_fine(fine.size(), CV_8U, cv::Scalar(0));
+  cv::circle(truth_fine, cv::Point(80 * s, 90 * s), 30 * s, 255, cv::FILLED);
+  cv::rectangle(truth_fine, cv::Rect(140 * s + 3, 40 * s + 5, 3 * s, 100 * s),
+                255, cv::FILLED);
+  fine.setTo(cv::Scalar(40, 60, 80), truth_fine);
+  cv::Mat f, truth;
+  cv::resize(fine, f, kSize, 0, 0, cv::INTER_AREA);
+  cv::GaussianBlur(f, f, cv::Size(), 0.6);
+  // Pixel centres: the fine pixel at offset s/2 within each pixel.
+  truth.create(kSize, CV_8U);
+  for (int y = 0; y < kSize.height; ++y) {
+    for (int x = 0; x < kSize.width; ++x) {
+      truth.at<uchar>(y, x) =
+          truth_fine.at<uchar>(y * s + s / 2, x * s + s / 2);
+    }
+  }
+  const MaskResult r =
+      ComputeSpecimenMask(Finish(f), cv::Mat(), cv::Mat(), MaskOptions());
+  const double intersection = cv::countNonZero(r.mask & truth);
+  const double iou = intersection / cv::countNonZero(r.mask | truth);
+  std::printf("IoU %.4f\n", iou);
+  EXPECT_GT(iou, 0.97);
+  EXPECT_GT(intersection / cv::countNonZero(truth), 0.98);
 }
 
 TEST(SpecimenMask, RejectsShadowAndBackgroundDrift) {
