@@ -507,12 +507,20 @@ int StackOnly(const fs::path& dir) {
   start = Clock::now();
   const StackViewResult again =
       StackSliceFiles(files, StackViewOptions(), &r.transforms);
+  const double reused = SecondsSince(start);
   std::printf(
-      "aligning %.3f s (read %.3f align %.3f fuse %.3f); reused "
-      "transforms %.3f s\n",
+      "aligning %.3f s (read %.3f align %.3f fuse %.3f: select %.3f blend "
+      "%.3f; halo suppression on %.0f %% of the frame); reused transforms "
+      "%.3f s\n",
       aligned, r.read_seconds, r.align_seconds, r.fuse_seconds,
-      SecondsSince(start));
+      r.fusion.select_seconds, r.fusion.blend_seconds,
+      100 * r.fusion.background_fraction, reused);
   (void)again;
+  // For the parent's table.
+  std::FILE* times = std::fopen((dir / "times.txt").c_str(), "a");
+  if (times == nullptr) return 1;
+  std::fprintf(times, "%.6f %.6f\n", aligned, reused);
+  std::fclose(times);
   return 0;
 }
 
@@ -526,12 +534,15 @@ void SpeedTable(const Args& args) {
     o.height = 1824;
     o.slices = 10;
     o.magnification = 1.012;
+    // A specimen on a plain stage, so that the fusion's halo suppression
+    // (which a frame textured to its edges turns off) is timed too.
+    o.background_margin = 0.25;
     const SyntheticStack stack = MakeSyntheticStack(o);
     for (int k = 0; k < o.slices; ++k) {
       WriteImage(dir / ("s" + std::to_string(k) + ".png"), stack.slices[k]);
     }
   }
-  std::vector<double> total, read, align, fuse, rss;
+  std::vector<double> rss;
   for (int r = 0; r < args.runs; ++r) {
     const std::string cmd = "/proc/self/exe";
     const pid_t pid = fork();
@@ -546,13 +557,41 @@ void SpeedTable(const Args& args) {
     wait4(pid, &status, 0, &usage);
     rss.push_back(usage.ru_maxrss / 1024.0);
   }
+  std::vector<double> aligned, reused;
+  if (std::FILE* times = std::fopen((dir / "times.txt").c_str(), "r")) {
+    double a = 0, b = 0;
+    while (std::fscanf(times, "%lf %lf", &a, &b) == 2) {
+      aligned.push_back(a);
+      reused.push_back(b);
+    }
+    std::fclose(times);
+  }
+  Require(!aligned.empty(), "stacking_bench: the timed runs reported nothing");
+  const double mp = 2736.0 * 1824 * 10 / 1e6;
   std::printf(
-      "\nspeed: 2736x1824, 10 slices (PNG files), %u cores, %d "
-      "OpenMP threads; peak RSS of one view in flight %.0f MB "
-      "(median of %d runs; each run's times above; input MP/s = 49.9 MP "
-      "/ seconds)\n",
-      std::thread::hardware_concurrency(), omp_get_max_threads(), Median(rss),
+      "\nspeed: 2736x1824, 10 slices (PNG files, %.1f MP), %u cores, %d "
+      "OpenMP threads; median of %d runs (each run's times above)\n",
+      mp, std::thread::hardware_concurrency(), omp_get_max_threads(),
       args.runs);
+  std::printf("%-26s %9s %8s %12s\n", "method", "s/view", "MP/s",
+              "peak RSS MB");
+  std::printf("%-26s %9.2f %8.2f %12.0f\n", "ento3d stack", Median(aligned),
+              mp / Median(aligned), Median(rss));
+  std::printf("%-26s %9.2f %8.2f %12s\n", "ento3d stack (reuse T)",
+              Median(reused), mp / Median(reused), "");
+  if (args.enfuse) {
+    std::vector<fs::path> files;
+    for (int k = 0; k < 10; ++k) {
+      files.push_back(dir / ("s" + std::to_string(k) + ".png"));
+    }
+    double seconds = 0;
+    const cv::Mat fused = RunEnfuse(
+        files, fs::temp_directory_path() / "stacking_bench_enfuse", &seconds);
+    if (!fused.empty()) {
+      std::printf("%-26s %9.2f %8.2f %12s\n", "align_image_stack+enfuse",
+                  seconds, mp / seconds, "(1 run)");
+    }
+  }
   std::printf(
       "targets: >= 6 MP/s (50 MP in <= 8.3 s) on 2 cores, < 2048 "
       "MB per view\n");

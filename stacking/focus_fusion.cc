@@ -42,16 +42,14 @@ cv::Mat FlatAreaWeight(const cv::Mat& confidence, double guard_px) {
   return full;
 }
 
-// Per-pixel RMS colour distance (grey levels) of a slice, smoothed a little
-// against noise, to the background model.
+// Per-pixel RMS colour distance (grey levels) of a slice to the background
+// model, smoothed a little against noise.
 void BackgroundDistanceInto(const cv::Mat& image, const cv::Mat& background,
                             cv::Mat* distance) {
-  cv::Mat smooth;  // not thread_local: the loop below reads it from threads
-  cv::GaussianBlur(image, smooth, cv::Size(), 1.0, 1.0, cv::BORDER_REFLECT);
   distance->create(image.size(), CV_32F);
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < image.rows; ++y) {
-    const float* s = smooth.ptr<float>(y);
+    const float* s = image.ptr<float>(y);
     const float* b = background.ptr<float>(y);
     float* d = distance->ptr<float>(y);
     for (int x = 0; x < image.cols; ++x) {
@@ -60,7 +58,13 @@ void BackgroundDistanceInto(const cv::Mat& image, const cv::Mat& background,
       d[x] = std::sqrt((e0 * e0 + e1 * e1 + e2 * e2) / 3.0f);
     }
   }
+  cv::GaussianBlur(*distance, *distance, cv::Size(), 1.0, 1.0,
+                   cv::BORDER_REFLECT);
 }
+
+// Distances are kept between the passes as 8 bits in steps of a quarter
+// grey level (up to 63.75: farther is "not background" all the same).
+constexpr float kDistanceSteps = 4.0f;
 
 void CheckSlice(const cv::Mat& image, const cv::Mat& valid, cv::Size size,
                 int slice) {
@@ -181,6 +185,7 @@ FusionResult FuseStack(const SliceSource& source,
   // The background model, each slice's distance to it, the least distance
   // over the slices and that of the sharpest slice.
   cv::Mat background, distance, min_distance, best_distance;
+  std::vector<cv::Mat> slice_distances(suppress_halos ? n : 0);
   for (int k = 0; k < n; ++k) {
     source.get(k, &image, &valid);
     CheckSlice(image, valid, size, k);
@@ -204,6 +209,7 @@ FusionResult FuseStack(const SliceSource& source,
       if (!valid.empty())
         distance.setTo(std::numeric_limits<float>::max(), valid == 0);
       cv::min(min_distance, distance, min_distance);
+      distance.convertTo(slice_distances[k], CV_8U, kDistanceSteps);
     }
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
     noise.push_back(EstimateNoiseSigma(gray));
@@ -290,8 +296,8 @@ FusionResult FuseStack(const SliceSource& source,
       s = cv::Size((s.width + 1) / 2, (s.height + 1) / 2);
     }
   }
-  cv::Mat weight(size, CV_32F), scratch;
-  Pyramid bands, weights;
+  cv::Mat weight(size, CV_32F);
+  Pyramid bands, weights, scratch;
   for (int k = 0; k < n; ++k) {
     // Weights first: a slice that no pixel selects is not read again.
     float max_weight = 0;
@@ -300,36 +306,41 @@ FusionResult FuseStack(const SliceSource& source,
       const float* d = result.slice_map.ptr<float>(y);
       const float* f = flat.empty() ? nullptr : flat.ptr<float>(y);
       float* w = weight.ptr<float>(y);
+      const float slice_sigma = static_cast<float>(options.slice_sigma);
+      const float flat_extra =
+          static_cast<float>(options.flat_slice_sigma - options.slice_sigma);
       for (int x = 0; x < size.width; ++x) {
-        double sigma = options.slice_sigma;
-        if (f != nullptr) {
-          sigma += f[x] * (options.flat_slice_sigma - options.slice_sigma);
-        }
-        const double t = (k - d[x]) / sigma;
-        w[x] = static_cast<float>(std::exp(-0.5 * t * t));
+        const float sigma =
+            f != nullptr ? slice_sigma + f[x] * flat_extra : slice_sigma;
+        const float t = (k - d[x]) / sigma;
+        // Beyond 6 sigma the weight is nil (and exp the loop's cost).
+        w[x] = t * t < 36.0f ? std::exp(-0.5f * t * t) : 0.0f;
         max_weight = std::max(max_weight, w[x]);
       }
     }
-    if (max_weight < 1e-4f && !suppress_halos) continue;
-    source.get(k, &image, &valid);
-    CheckSlice(image, valid, size, k);
     if (suppress_halos) {
-      BackgroundDistanceInto(image, background, &distance);
+      // The share of the cleanest slices, from the distances of pass 1.
       const float inverse_tolerance =
           static_cast<float>(1.0 / options.background_tolerance);
-#pragma omp parallel for schedule(static)
+      const cv::Mat& quantised = slice_distances[k];
+#pragma omp parallel for schedule(static) reduction(max : max_weight)
       for (int y = 0; y < size.height; ++y) {
-        const float* d = distance.ptr<float>(y);
+        const uchar* q = quantised.ptr<uchar>(y);
         const float* d_min = min_distance.ptr<float>(y);
         const float* share = clean_share.ptr<float>(y);
         float* w = weight.ptr<float>(y);
         for (int x = 0; x < size.width; ++x) {
           if (share[x] <= 0) continue;
-          const float t = (d[x] - d_min[x]) * inverse_tolerance;
+          const float t =
+              (q[x] / kDistanceSteps - d_min[x]) * inverse_tolerance;
           w[x] = (1.0f - share[x]) * w[x] + share[x] * std::exp(-0.5f * t * t);
+          max_weight = std::max(max_weight, w[x]);
         }
       }
     }
+    if (max_weight < 1e-4f) continue;
+    source.get(k, &image, &valid);
+    CheckSlice(image, valid, size, k);
     if (!valid.empty()) weight.setTo(0, valid == 0);
     BuildLaplacianPyramidInto(image, levels, &bands, &scratch);
     BuildGaussianPyramidInto(weight, levels, &weights);

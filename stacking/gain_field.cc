@@ -26,17 +26,33 @@ cv::Vec3d GainField::CentreGain() const {
   return cv::Vec3d(coefficients[0][0], coefficients[1][0], coefficients[2][0]);
 }
 
+bool GainField::IsIdentity() const {
+  for (const cv::Vec6d& c : coefficients) {
+    if (c != cv::Vec6d(1, 0, 0, 0, 0, 0)) return false;
+  }
+  return true;
+}
+
 void GainField::Apply(cv::Mat* image) const {
   Require(image->type() == CV_32FC3, "GainField::Apply: needs CV_32FC3");
+  if (IsIdentity()) return;
   const double w = image->cols, h = image->rows;
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < image->rows; ++y) {
     float* p = image->ptr<float>(y);
     const double v = (y - 0.5 * h) / w;
+    // Along a row the field is a quadratic in u: a + b u + c u^2.
+    double a[3], b[3], c[3];
+    for (int ch = 0; ch < 3; ++ch) {
+      const cv::Vec6d& k = coefficients[ch];
+      a[ch] = k[0] + k[2] * v + k[5] * v * v;
+      b[ch] = k[1] + k[4] * v;
+      c[ch] = k[3];
+    }
     for (int x = 0; x < image->cols; ++x) {
-      const cv::Vec6d b = Basis((x - 0.5 * w) / w, v);
-      for (int c = 0; c < 3; ++c) {
-        p[3 * x + c] *= static_cast<float>(coefficients[c].dot(b));
+      const double u = (x - 0.5 * w) / w;
+      for (int ch = 0; ch < 3; ++ch) {
+        p[3 * x + ch] *= static_cast<float>(a[ch] + u * (b[ch] + u * c[ch]));
       }
     }
   }

@@ -25,6 +25,8 @@ struct GainField {
                                            cv::Vec6d(1, 0, 0, 0, 0, 0)};
   // The gain at the frame's centre, per channel (for summaries).
   cv::Vec3d CentreGain() const;
+  // True for the field of gain 1 everywhere (nothing to apply).
+  bool IsIdentity() const;
   // Multiplies a CV_32FC3 image of the full frame in place.
   void Apply(cv::Mat* image) const;
 };

@@ -41,11 +41,13 @@ void BuildGaussianPyramidInto(const cv::Mat& image, int levels,
 }
 
 void BuildLaplacianPyramidInto(const cv::Mat& image, int levels,
-                               Pyramid* pyramid, cv::Mat* scratch) {
+                               Pyramid* pyramid, Pyramid* scratch) {
   BuildGaussianPyramidInto(image, levels, pyramid);
+  scratch->resize(levels);
   for (int l = 0; l + 1 < levels; ++l) {
-    cv::pyrUp((*pyramid)[l + 1], *scratch, (*pyramid)[l].size());
-    cv::subtract((*pyramid)[l], *scratch, (*pyramid)[l]);
+    cv::Mat& up = (*scratch)[l];
+    cv::pyrUp((*pyramid)[l + 1], up, (*pyramid)[l].size());
+    cv::subtract((*pyramid)[l], up, (*pyramid)[l]);
   }
 }
 

@@ -23,8 +23,10 @@ Pyramid BuildLaplacianPyramid(const cv::Mat& image, int levels);
 // fresh allocations cost page faults on every slice).
 void BuildGaussianPyramidInto(const cv::Mat& image, int levels,
                               Pyramid* pyramid);
+// `scratch` holds one buffer per level: one buffer shared by levels of
+// different sizes would be reallocated at every level.
 void BuildLaplacianPyramidInto(const cv::Mat& image, int levels,
-                               Pyramid* pyramid, cv::Mat* scratch);
+                               Pyramid* pyramid, Pyramid* scratch);
 // Inverse of BuildLaplacianPyramid.
 cv::Mat CollapseLaplacianPyramid(const Pyramid& pyramid);
 

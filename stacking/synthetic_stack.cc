@@ -47,7 +47,16 @@ SyntheticStack MakeSyntheticStack(const SyntheticStackOptions& o) {
                        "slice needed");
   cv::RNG rng(o.seed);
   const cv::Size size(o.width, o.height);
-  const cv::Mat texture = MakeTexture(size, rng);
+  cv::Mat texture = MakeTexture(size, rng);
+  if (o.background_margin > 0) {
+    const int mx = static_cast<int>(o.background_margin * o.width);
+    const int my = static_cast<int>(o.background_margin * o.height);
+    cv::Mat plain(size, CV_32FC3, cv::Scalar(200, 200, 200));
+    const cv::Rect middle(mx, my, std::max(1, o.width - 2 * mx),
+                          std::max(1, o.height - 2 * my));
+    texture(middle).copyTo(plain(middle));
+    texture = plain;
+  }
   SyntheticStack stack;
   texture.convertTo(stack.truth, CV_8UC3);
 

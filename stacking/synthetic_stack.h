@@ -27,6 +27,10 @@ struct SyntheticStackOptions {
   // Sensor noise (grey levels) and per-slice exposure change (fraction).
   double noise_sigma = 1.5;
   double exposure_step = 0.0;
+  // Fraction of the width and height on each side that shows a plain grey
+  // background instead of texture (a specimen on its stage; 0.25: the
+  // texture fills the middle quarter of the frame).
+  double background_margin = 0.0;
   uint32_t seed = 7;
 };
 
