@@ -16,6 +16,9 @@
 //                  [--trim-radius PX]
 //   --gain ... --trim-radius: stacking and masking options other than the
 //               defaults
+//   stacking_bench --real ../shared/datasets [--dump DIR]
+//     masks on real photographs: DTU scan24 against its shipped masks (IoU
+//     per view and pooled), Middlebury rings as contact sheets of overlays
 //   --dump DIR: write each view's fused image, the oracle's, and its mask
 //               errors (red: false specimen, blue: missed) there
 //   stacking_bench --stack-only SLICE_DIR  (internal: one view, for RSS)
@@ -43,6 +46,7 @@
 #include "core/image_io.h"
 #include "core/rig_config_io.h"
 #include "core/rig_model.h"
+#include "stacking/mask_folder.h"
 #include "stacking/specimen_mask.h"
 #include "stacking/stack_folder.h"
 #include "stacking/stack_view.h"
@@ -80,6 +84,9 @@ struct Args {
   StackViewOptions stack;
   // The masking options, changed by --keep-ratio and --trim-radius.
   MaskOptions mask;
+  // --real DATASETS: masks of DTU scan24 scored against its shipped masks,
+  // and contact sheets of the Middlebury sets' overlays (into --dump).
+  fs::path real;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -140,6 +147,8 @@ Args ParseArgs(int argc, char** argv) {
       a.stack.fusion.max_levels = std::stoi(next());
     else if (k == "--halo-distance")
       a.stack.fusion.background_distance = std::stod(next());
+    else if (k == "--real")
+      a.real = next();
     else if (k == "--keep-ratio")
       a.mask.outline_keep_ratio = std::stod(next());
     else if (k == "--trim-radius")
@@ -524,6 +533,93 @@ int StackOnly(const fs::path& dir) {
   return 0;
 }
 
+// Masks on the real data sets (read in place, never copied).
+void RealMaskTable(const Args& args) {
+  const fs::path dtu = args.real / "dtu" / "scan24";
+  if (!fs::exists(dtu / "images") || !fs::exists(dtu / "mask")) {
+    std::printf("skipped: %s has no images/ and mask/ (DTU scan24)\n",
+                dtu.c_str());
+  } else {
+    std::vector<fs::path> images;
+    for (const auto& e : fs::directory_iterator(dtu / "images")) {
+      images.push_back(e.path());
+    }
+    std::sort(images.begin(), images.end());
+    MaskCounts pooled;
+    std::vector<double> ious, seconds;
+    int failed = 0;
+    for (const fs::path& path : images) {
+      // images/000012.png pairs with mask/012.png.
+      char name[16];
+      std::snprintf(name, sizeof(name), "%03d.png",
+                    std::stoi(path.stem().string()));
+      const fs::path truth_path = dtu / "mask" / name;
+      if (!fs::exists(truth_path)) continue;
+      const cv::Mat image = ReadImage(path, ImageReadMode::kColor);
+      const cv::Mat truth = ReadImage(truth_path, ImageReadMode::kGray) > 127;
+      const Clock::time_point start = Clock::now();
+      MaskResult m;
+      try {
+        m = ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), args.mask);
+      } catch (const std::exception& e) {
+        std::printf("  %s: %s\n", path.filename().c_str(), e.what());
+        ++failed;
+        m.mask = cv::Mat::zeros(image.size(), CV_8U);
+      }
+      seconds.push_back(SecondsSince(start));
+      const MaskCounts c =
+          CountMask(m.mask, truth, cv::Mat(), MaskMetricsOptions());
+      pooled.Add(c);
+      ious.push_back(ScoreMask(c).iou);
+    }
+    const MaskScores s = ScoreMask(pooled);
+    std::printf(
+        "\nDTU scan24 masks against the shipped ones (%zu views, %d failed):\n"
+        "  pooled IoU %.4f  precision %.4f  recall %.4f  boundary F %.4f\n"
+        "  per view IoU: median %.4f  min %.4f  max %.4f; %.2f s per view\n",
+        ious.size(), failed, s.iou, s.precision, s.recall, s.boundary_f,
+        Median(ious), *std::min_element(ious.begin(), ious.end()),
+        *std::max_element(ious.begin(), ious.end()), Median(seconds));
+  }
+  for (const std::string set :
+       {"templeRing", "templeSparseRing", "dinoSparseRing"}) {
+    const fs::path dir = args.real / "middlebury" / set;
+    if (!fs::exists(dir)) {
+      std::printf("skipped: %s is absent\n", dir.c_str());
+      continue;
+    }
+    std::vector<fs::path> images;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".png") images.push_back(e.path());
+    }
+    std::sort(images.begin(), images.end());
+    std::vector<cv::Mat> thumbs;
+    std::vector<std::string> names;
+    std::vector<double> fractions;
+    for (const fs::path& path : images) {
+      const cv::Mat image = ReadImage(path, ImageReadMode::kColor);
+      try {
+        const MaskResult m =
+            ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), args.mask);
+        fractions.push_back(m.specimen_fraction);
+        thumbs.push_back(MaskOverlay(image, m.mask));
+      } catch (const std::exception& e) {
+        thumbs.push_back(image);
+      }
+      names.push_back(path.stem().string());
+    }
+    std::printf("%s: %zu views masked of %zu, median specimen share %.3f\n",
+                set.c_str(), fractions.size(), images.size(),
+                fractions.empty() ? 0.0 : Median(fractions));
+    if (!args.dump.empty() && !thumbs.empty()) {
+      fs::create_directories(args.dump);
+      const fs::path sheet = args.dump / (set + "_masks.png");
+      WriteImage(sheet, ContactSheet(thumbs, names, 200));
+      std::printf("  contact sheet of overlays: %s\n", sheet.c_str());
+    }
+  }
+}
+
 void SpeedTable(const Args& args) {
   const fs::path dir = fs::temp_directory_path() / "stacking_bench_speed";
   fs::remove_all(dir);
@@ -604,6 +700,10 @@ int main(int argc, char** argv) {
   try {
     const Args args = ParseArgs(argc, argv);
     if (!args.stack_only.empty()) return StackOnly(args.stack_only);
+    if (!args.real.empty()) {
+      RealMaskTable(args);
+      return 0;
+    }
     if (args.quality) {
       fs::path folder = args.folder;
       if (folder.empty()) {

@@ -97,6 +97,134 @@ Polynomial Fit(const cv::Mat& small, const cv::Mat& use, int degree) {
   return p;
 }
 
+// The border pixels that show the background: flat (no texture around
+// them) and of one of the border's dominant flat colours. A specimen that
+// touches the frame covers part of the border, and a median over the whole
+// border fails once it covers half of it (DTU's objects fill the frame).
+// The second colour counts when it holds at least `second_mode_share` of
+// the flat border (a table in front of a dark backdrop); each mode gets
+// its own seed, the most frequent first.
+constexpr int kMinSeedPixels = 200;
+
+std::vector<cv::Mat> PlainBorderSeeds(const cv::Mat& small,
+                                      const cv::Mat& border,
+                                      double second_mode_share) {
+  cv::Mat gray, mean, mean_sq;
+  cv::cvtColor(small, gray, cv::COLOR_BGR2GRAY);
+  cv::blur(gray, mean, cv::Size(5, 5));
+  cv::blur(gray.mul(gray), mean_sq, cv::Size(5, 5));
+  cv::Mat deviation;
+  cv::sqrt(cv::max(mean_sq - mean.mul(mean), 0.0), deviation);
+  // Flat: within twice the flattest quarter's deviation (noise, vignetting).
+  std::vector<double> border_deviation;
+  for (int y = 0; y < small.rows; ++y) {
+    for (int x = 0; x < small.cols; ++x) {
+      if (border.at<uchar>(y, x)) {
+        border_deviation.push_back(deviation.at<float>(y, x));
+      }
+    }
+  }
+  if (border_deviation.empty()) return {border.clone()};
+  std::nth_element(border_deviation.begin(),
+                   border_deviation.begin() + border_deviation.size() / 4,
+                   border_deviation.end());
+  const float flat_limit = static_cast<float>(
+      std::max(2.0, 2.0 * border_deviation[border_deviation.size() / 4]));
+  // Dominant colours of the flat border pixels: a coarse histogram, 16
+  // grey levels per bin and channel; a mode takes its neighbouring bins
+  // too (colours near a bin edge).
+  constexpr int kBins = 16;
+  auto bin_of = [](const cv::Vec3f& c) {
+    auto b = [](float v) {
+      return std::clamp(static_cast<int>(v) / 16, 0, kBins - 1);
+    };
+    return cv::Vec3i(b(c[0]), b(c[1]), b(c[2]));
+  };
+  auto index = [](const cv::Vec3i& b) {
+    return (b[0] * kBins + b[1]) * kBins + b[2];
+  };
+  auto near = [](const cv::Vec3i& a, const cv::Vec3i& b) {
+    return std::abs(a[0] - b[0]) <= 1 && std::abs(a[1] - b[1]) <= 1 &&
+           std::abs(a[2] - b[2]) <= 1;
+  };
+  std::vector<int> histogram(kBins * kBins * kBins, 0);
+  std::vector<cv::Vec3i> flat_bins;
+  for (int y = 0; y < small.rows; ++y) {
+    for (int x = 0; x < small.cols; ++x) {
+      if (!border.at<uchar>(y, x) || deviation.at<float>(y, x) > flat_limit) {
+        continue;
+      }
+      flat_bins.push_back(bin_of(small.at<cv::Vec3f>(y, x)));
+      ++histogram[index(flat_bins.back())];
+    }
+  }
+  if (flat_bins.empty()) return {border.clone()};
+  auto mode_of = [&](const std::vector<int>& h) {
+    const int i =
+        static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
+    return cv::Vec3i(i / (kBins * kBins), (i / kBins) % kBins, i % kBins);
+  };
+  const cv::Vec3i first = mode_of(histogram);
+  // The second mode among the flat pixels the first does not take.
+  std::vector<int> rest(histogram.size(), 0);
+  int rest_count = 0;
+  for (const cv::Vec3i& b : flat_bins) {
+    if (near(b, first)) continue;
+    ++rest[index(b)];
+    ++rest_count;
+  }
+  std::vector<cv::Vec3i> modes = {first};
+  if (rest_count > 0) {
+    const cv::Vec3i second = mode_of(rest);
+    int second_count = 0;
+    for (const cv::Vec3i& b : flat_bins) {
+      second_count += !near(b, first) && near(b, second);
+    }
+    if (second_count >= second_mode_share * flat_bins.size()) {
+      modes.push_back(second);
+    }
+  }
+  std::vector<cv::Mat> seeds;
+  for (const cv::Vec3i& mode : modes) {
+    cv::Mat seed(small.size(), CV_8U, cv::Scalar(0));
+    for (int y = 0; y < small.rows; ++y) {
+      for (int x = 0; x < small.cols; ++x) {
+        if (border.at<uchar>(y, x) && deviation.at<float>(y, x) <= flat_limit &&
+            near(bin_of(small.at<cv::Vec3f>(y, x)), mode)) {
+          seed.at<uchar>(y, x) = 255;
+        }
+      }
+    }
+    // The first mode's seed excludes nothing; the second excludes the first.
+    if (!seeds.empty()) seed &= ~seeds.front();
+    // Too few to fit a field: the whole border, as before this selection.
+    if (cv::countNonZero(seed) < kMinSeedPixels) {
+      if (seeds.empty()) return {border.clone()};
+      continue;
+    }
+    seeds.push_back(seed);
+  }
+  return seeds;
+}
+
+// Where `other` is nearer to the image's colour than `colour`, takes it.
+void NearerColourInto(const cv::Mat& image, const cv::Mat& other,
+                      cv::Mat* colour) {
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b* p = image.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* o = other.ptr<cv::Vec3f>(y);
+    cv::Vec3f* c = colour->ptr<cv::Vec3f>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      double dc = 0, dother = 0;
+      for (int k = 0; k < 3; ++k) {
+        dc += (p[x][k] - c[x][k]) * (p[x][k] - c[x][k]);
+        dother += (p[x][k] - o[x][k]) * (p[x][k] - o[x][k]);
+      }
+      if (dother < dc) c[x] = o[x];
+    }
+  }
+}
+
 cv::Mat Evaluate(const Polynomial& p, cv::Size size) {
   // On a coarse grid, then interpolated: the polynomial is smooth.
   const int gw = std::min(size.width, 128), gh = std::min(size.height, 128);
@@ -122,6 +250,11 @@ bool BackgroundModelOptions::Check(std::string* error) const {
   if (!(border_fraction > 0 && border_fraction < 0.5)) {
     *error = StrCat("background.border_fraction = ", border_fraction,
                     ": use more than 0 and less than 0.5");
+    return false;
+  }
+  if (!(second_mode_share > 0 && second_mode_share <= 1)) {
+    *error = StrCat("background.second_mode_share = ", second_mode_share,
+                    ": use more than 0 and at most 1 (1: one colour only)");
     return false;
   }
   if (fit_width < 32 || refits < 0) {
@@ -168,28 +301,46 @@ BackgroundModel FitBackgroundModel(const cv::Mat& image,
     model.colour = full.mul(cv::Scalar(a[0] / b[0], a[1] / b[1], a[2] / b[2]));
     colour_small = shot.mul(cv::Scalar(a[0] / b[0], a[1] / b[1], a[2] / b[2]));
   } else {
-    Polynomial p = Fit(small, use, std::min(options.degree, 2));
-    for (int r = 0; r <= options.refits; ++r) {
-      colour_small = Evaluate(p, small.size());
-      // Background: close to the current fit (the fit's own robust sigma).
-      cv::Mat diff;
-      cv::absdiff(small, colour_small, diff);
-      std::vector<cv::Mat> channels;
-      cv::split(diff, channels);
-      cv::Mat dist = cv::max(cv::max(channels[0], channels[1]), channels[2]);
-      std::vector<double> border;
-      for (int y = 0; y < small.rows; ++y) {
-        for (int x = 0; x < small.cols; ++x) {
-          if (use.at<uchar>(y, x)) border.push_back(dist.at<float>(y, x));
+    // One smooth field per background colour; where there are two, each
+    // pixel is compared with the nearer one.
+    const std::vector<cv::Mat> seeds =
+        PlainBorderSeeds(small, use, options.second_mode_share);
+    cv::Mat all_use(small.size(), CV_8U, cv::Scalar(0));
+    for (size_t m = 0; m < seeds.size(); ++m) {
+      cv::Mat mode_use = seeds[m];
+      Polynomial p = Fit(small, mode_use, std::min(options.degree, 2));
+      for (int r = 0; r <= options.refits; ++r) {
+        colour_small = Evaluate(p, small.size());
+        // Background: close to the current fit (the fit's own robust sigma
+        // on the seed).
+        cv::Mat diff;
+        cv::absdiff(small, colour_small, diff);
+        std::vector<cv::Mat> channels;
+        cv::split(diff, channels);
+        cv::Mat dist = cv::max(cv::max(channels[0], channels[1]), channels[2]);
+        std::vector<double> seed_distance;
+        for (int y = 0; y < small.rows; ++y) {
+          for (int x = 0; x < small.cols; ++x) {
+            if (mode_use.at<uchar>(y, x)) {
+              seed_distance.push_back(dist.at<float>(y, x));
+            }
+          }
         }
+        const double sigma = std::max(0.5, 1.4826 * Median(seed_distance));
+        mode_use = dist < 3 * sigma;
+        // Keep away from the specimen's blurred rim.
+        cv::erode(mode_use, mode_use, cv::Mat(), cv::Point(-1, -1), 2);
+        if (r < options.refits) p = Fit(small, mode_use, options.degree);
       }
-      const double sigma = std::max(0.5, 1.4826 * Median(border));
-      use = dist < 3 * sigma;
-      // Keep away from the specimen's blurred rim.
-      cv::erode(use, use, cv::Mat(), cv::Point(-1, -1), 2);
-      if (r < options.refits) p = Fit(small, use, options.degree);
+      const cv::Mat colour = Evaluate(p, image.size());
+      if (m == 0) {
+        model.colour = colour;
+      } else {
+        NearerColourInto(image, colour, &model.colour);
+      }
+      all_use |= mode_use;
     }
-    model.colour = Evaluate(p, image.size());
+    use = all_use;
   }
   model.background_fraction =
       static_cast<double>(cv::countNonZero(use)) / use.total();

@@ -1,8 +1,9 @@
 // The background's colour across the frame: a smooth polynomial per channel
-// fitted robustly first to the image border (where the specimen is not),
-// then to every pixel that the border fit calls background, so that colour
-// drift and vignetting across the frame are modelled, not mistaken for the
-// specimen.
+// fitted robustly first to the flat pixels of the image border that have
+// its dominant colour (where the specimen is not, even when it touches the
+// frame), then to every pixel that this fit calls background, so that
+// colour drift and vignetting across the frame are modelled, not mistaken
+// for the specimen. A second flat border colour gets a field of its own.
 #pragma once
 
 #include <string>
@@ -22,6 +23,11 @@ struct BackgroundModelOptions {
   int fit_width = 256;
   // Refits on the whole frame's background pixels.
   int refits = 2;
+  // The background is seeded from the flat border pixels of its dominant
+  // colour; a second colour holding at least this share of them (a table
+  // before a dark backdrop) gets a field of its own, and each pixel is
+  // compared with the nearer field.
+  double second_mode_share = 0.2;
 
   bool Check(std::string* error) const;
 };

@@ -137,6 +137,27 @@ TEST(SpecimenMask, OutlineFollowsPixelCentresNotMixedPixels) {
   EXPECT_GT(intersection / cv::countNonZero(truth), 0.98);
 }
 
+TEST(SpecimenMask, ObjectOnMostOfTheBorderBeforeATwoToneBackground) {
+  // As in DTU's photographs: the object runs off the left, top and bottom
+  // edges (most of the border), and the background is a bright table below
+  // a dark backdrop. Neither a median over the border nor one background
+  // colour describes that.
+  cv::Mat f(kSize, CV_32FC3, cv::Scalar(225, 228, 230));
+  f(cv::Rect(0, 0, kSize.width, 60)).setTo(cv::Scalar(25, 22, 20));
+  cv::Mat truth(kSize, CV_8U, cv::Scalar(0));
+  const cv::Rect object(0, 0, 150, kSize.height);
+  truth(object).setTo(255);
+  cv::Mat texture(object.size(), CV_32FC3);
+  cv::RNG(5).fill(texture, cv::RNG::UNIFORM, 60, 170);
+  cv::GaussianBlur(texture, texture, cv::Size(), 1.0);
+  texture.copyTo(f(object));
+  const MaskResult r =
+      ComputeSpecimenMask(Finish(f), cv::Mat(), cv::Mat(), MaskOptions());
+  const double iou = static_cast<double>(cv::countNonZero(r.mask & truth)) /
+                     cv::countNonZero(r.mask | truth);
+  EXPECT_GT(iou, 0.97);
+}
+
 TEST(SpecimenMask, RejectsShadowAndBackgroundDrift) {
   const Scene s = MakeScene();
   const MaskResult r =
