@@ -13,7 +13,7 @@
 //                  [--gain none|global|smooth] [--median N]
 //                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
 //                  [--levels L] [--halo-distance D] [--keep-ratio R]
-//                  [--trim-radius PX]
+//                  [--trim-radius PX] [--mask-without-focus]
 //   --gain ... --trim-radius: stacking and masking options other than the
 //               defaults
 //   stacking_bench --real ../shared/datasets [--dump DIR]
@@ -87,6 +87,9 @@ struct Args {
   // --real DATASETS: masks of DTU scan24 scored against its shipped masks,
   // and contact sheets of the Middlebury sets' overlays (into --dump).
   fs::path real;
+  // --mask-without-focus: masks from the fused image alone, as `ento3d
+  // mask --no-focus` does (its own focus measure instead of the stack's).
+  bool mask_with_focus = true;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -147,6 +150,8 @@ Args ParseArgs(int argc, char** argv) {
       a.stack.fusion.max_levels = std::stoi(next());
     else if (k == "--halo-distance")
       a.stack.fusion.background_distance = std::stod(next());
+    else if (k == "--mask-without-focus")
+      a.mask_with_focus = false;
     else if (k == "--real")
       a.real = next();
     else if (k == "--keep-ratio")
@@ -419,9 +424,10 @@ void QualityTable(const fs::path& folder, const Args& args) {
     }
 
     const MaskOptions& mask_options = args.mask;
-    const MaskResult m =
-        ComputeSpecimenMask(result.fusion.image, result.fusion.focus_ratio,
-                            cv::Mat(), mask_options);
+    const MaskResult m = ComputeSpecimenMask(
+        result.fusion.image,
+        args.mask_with_focus ? result.fusion.focus_ratio : cv::Mat(), cv::Mat(),
+        mask_options);
     mask_counts.Add(CountMask(m.mask, mask, labels, MaskMetricsOptions()));
     // The same on the true all-in-focus image: the masking alone, without
     // what the stack could not bring into focus.
