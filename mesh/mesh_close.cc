@@ -2,9 +2,6 @@
 // filled under a size bound (see internal/mesh_close.h).
 #include "mesh/internal/mesh_close.h"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
@@ -23,6 +20,8 @@
 #include <set>
 #include <vector>
 
+#include "mesh/internal/surface_tools.h"
+
 namespace ento3d::internal {
 namespace {
 
@@ -30,23 +29,18 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 using Face = SurfaceMesh::Face_index;
 using Halfedge = SurfaceMesh::Halfedge_index;
 using Vertex = SurfaceMesh::Vertex_index;
-using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 // Faces whose inward ray leaves the surface or meets it from the front.
 std::vector<char> OutsideBehind(const SurfaceMesh& sm) {
   std::vector<Face> faces(sm.faces().begin(), sm.faces().end());
   std::vector<Vector3> normals(sm.num_faces());
   for (Face f : faces) normals[f.idx()] = PMP::compute_face_normal(f, sm);
-  const Tree tree(sm.faces().begin(), sm.faces().end(), sm);
+  const FaceTree tree(sm.faces().begin(), sm.faces().end(), sm);
   std::vector<char> outside(sm.num_faces(), 0);
 #pragma omp parallel for schedule(dynamic, 1024)
   for (long i = 0; i < static_cast<long>(faces.size()); ++i) {
     const Face f = faces[i];
-    const Halfedge h = sm.halfedge(f);
-    const Point3 c =
-        CGAL::centroid(sm.point(sm.source(h)), sm.point(sm.target(h)),
-                       sm.point(sm.target(sm.next(h))));
+    const Point3 c = FaceCentroid(sm, f);
     const Vector3& n = normals[f.idx()];
     const auto hit = tree.first_intersection(Kernel::Ray_3(c, -n),
                                              [f](Face g) { return g == f; });
@@ -143,23 +137,11 @@ SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
 }
 
 void FillHoles(double max_hole_mm, SurfaceMesh* sm, CloseStats* stats) {
-  std::vector<Halfedge> cycles;
-  PMP::extract_boundary_cycles(*sm, std::back_inserter(cycles));
-  for (Halfedge h : cycles) {
-    double length = 0.0;
-    for (Halfedge e : CGAL::halfedges_around_face(h, *sm))
-      length += std::sqrt(CGAL::squared_distance(sm->point(sm->source(e)),
-                                                 sm->point(sm->target(e))));
-    if (length > max_hole_mm) {
-      ++stats->holes_left;
-      continue;
-    }
-    std::vector<Face> faces;
-    std::vector<Vertex> vertices;
-    PMP::triangulate_refine_and_fair_hole(*sm, h, std::back_inserter(faces),
-                                          std::back_inserter(vertices));
-    ++stats->holes_filled;
-  }
+  FillBoundaryCycles(
+      [max_hole_mm](const SurfaceMesh& mesh, Halfedge h) {
+        return BoundaryCycleLength(mesh, h) <= max_hole_mm;
+      },
+      /*fair=*/true, sm, &stats->holes_filled, &stats->holes_left);
 }
 
 }  // namespace

@@ -3,9 +3,6 @@
 // non-manifold configurations) into a manifold, oriented Surface_mesh.
 #include "mesh/mesh_repair.h"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
@@ -34,6 +31,7 @@
 #include "core/progress.h"
 #include "mesh/internal/cgal_mesh.h"
 #include "mesh/internal/mesh_close.h"
+#include "mesh/internal/surface_tools.h"
 
 namespace ento3d {
 namespace {
@@ -45,8 +43,7 @@ using Face = SurfaceMesh::Face_index;
 using Halfedge = SurfaceMesh::Halfedge_index;
 using Vertex = SurfaceMesh::Vertex_index;
 using internal::Vector3;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<
-    internal::Kernel, CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>>>;
+using Tree = internal::FaceTree;
 
 SurfaceMesh SoupToMesh(const TriangleMesh& mesh, size_t* repairs) {
   std::vector<Point3> points;
@@ -122,24 +119,11 @@ size_t RemoveSelfIntersections(SurfaceMesh* sm) {
 
 void FillSmallHoles(int max_edges, SurfaceMesh* sm, size_t* filled,
                     size_t* left) {
-  std::vector<Halfedge> cycles;
-  PMP::extract_boundary_cycles(*sm, std::back_inserter(cycles));
-  for (Halfedge h : cycles) {
-    int edges = 0;
-    for (Halfedge e : CGAL::halfedges_around_face(h, *sm)) {
-      (void)e;
-      ++edges;
-    }
-    if (edges > max_edges) {
-      ++*left;
-      continue;
-    }
-    std::vector<Face> new_faces;
-    std::vector<SurfaceMesh::Vertex_index> new_vertices;
-    PMP::triangulate_and_refine_hole(*sm, h, std::back_inserter(new_faces),
-                                     std::back_inserter(new_vertices));
-    ++*filled;
-  }
+  internal::FillBoundaryCycles(
+      [max_edges](const SurfaceMesh& mesh, Halfedge h) {
+        return internal::BoundaryCycleEdges(mesh, h) <= max_edges;
+      },
+      /*fair=*/false, sm, filled, left);
 }
 
 // The input's vertex normals (the cloud's, oriented toward the cameras) by
@@ -188,10 +172,7 @@ void OrientComponents(const std::map<Point3, Vector3>& normals,
   for (long i = 0; i < static_cast<long>(samples.size()); ++i) {
     const Face f = samples[i];
     const size_t k = component[f];
-    const Halfedge h = sm->halfedge(f);
-    const Point3 c =
-        CGAL::centroid(sm->point(sm->source(h)), sm->point(sm->target(h)),
-                       sm->point(sm->target(sm->next(h))));
+    const Point3 c = internal::FaceCentroid(*sm, f);
     const Vector3 n = PMP::compute_face_normal(f, *sm);
     auto meets_own = [&](const Vector3& d) {
       std::vector<Tree::Primitive_id> hits;
