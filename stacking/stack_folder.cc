@@ -361,6 +361,10 @@ StackFolderSummary StackFolder(const fs::path& folder,
                      {"shared_transforms", reuse},
                      {"noise_sigma", r.fusion.noise_sigma},
                      {"confident_fraction", r.fusion.confident_fraction},
+                     // Share of the frame blended from the slices that show
+                     // the background cleanest (halo suppression; 0: off or
+                     // no plain background).
+                     {"halo_suppressed_fraction", r.fusion.background_fraction},
                      {"files", json::array()},
                      {"slice_from_ref", json::array()},
                      {"gain_at_centre", json::array()},
