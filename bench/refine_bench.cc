@@ -132,6 +132,9 @@ int main(int argc, char** argv) {
             rig_options.compute_covariance = round == options.rounds - 1;
             rig_summary = RigBundleAdjust(RigModel(*current), rig_options, r,
                                           &nominal.geometry);
+            // As `ento3d refine --refiner rig` does.
+            KeepNominalRigUnlessSignificant(nominal, rig_options, r,
+                                            &rig_summary);
             current->geometry = rig_summary.geometry;
             solve += rig_summary.report.solve_seconds;
             return rig_summary.FullReport();
@@ -163,11 +166,15 @@ int main(int argc, char** argv) {
       ScorePoses(ReadModel(folder / "sparse"), truth, &row);
       rows.push_back(row);
     };
-    ColmapRefineOptions naive = base;
+    // colmap's adjuster is scored however far it drifts: the refusal of
+    // untrusted results (max_suspicious_fraction) would stop the bench.
+    ColmapRefineOptions unguarded = base;
+    unguarded.max_suspicious_fraction = 1.0;
+    ColmapRefineOptions naive = unguarded;
     naive.rounds = 1;
     naive.first_round_max_error_px = 0;
     variant("colmap-1", naive, "");
-    variant("colmap-3", base, "");
+    variant("colmap-3", unguarded, "");
     if (!skip_mapper) {
       PoseRow row;
       row.name = "mapper";

@@ -52,6 +52,11 @@ ReconstructionAdjuster RigAdjuster(const RigConfig& nominal,
                             &nominal.geometry);
     current->geometry = last->geometry;
     last->initial_geometry = nominal.geometry;
+    last->initial_camera_params = RigModel(nominal).MakeCamera().params;
+    if (KeepNominalRigUnlessSignificant(nominal, options, reconstruction,
+                                        last)) {
+      current->geometry = nominal.geometry;
+    }
     return last->FullReport();
   };
 }
@@ -176,6 +181,11 @@ void AddRefineCommand(CLI::App& app) {
                 "Epipolar-guided matching");
   cmd->add_flag("--reuse-matches", c.reuse_matches,
                 "Keep the features and matches already in FOLDER/colmap");
+  cmd->add_option("--min-significance", options->rig.min_significance_sigmas,
+                  "Rig refiner: keep the nominal rig unless some parameter "
+                  "moved by at least this many standard deviations (0: keep "
+                  "every change)")
+      ->capture_default_str();
   cmd->add_flag("--fix-focal", options->fix_focal,
                 "Hold the focal length at rig.yaml's");
   cmd->add_option("--threads", c.features.num_threads,

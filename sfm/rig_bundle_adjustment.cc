@@ -93,6 +93,13 @@ bool RigBundleAdjustmentOptions::Check(std::string* error) const {
         "no prior)";
     return false;
   }
+  if (!(min_significance_sigmas >= 0)) {
+    *error = StrCat("RigBundleAdjustmentOptions::min_significance_sigmas = ",
+                    min_significance_sigmas,
+                    ": use 0 (keep every change) or "
+                    "more");
+    return false;
+  }
   return true;
 }
 
@@ -284,6 +291,60 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   return summary;
 }
 
+double LargestChangeSigmas(const RigBundleAdjustmentSummary& summary,
+                           const RigGeometry& nominal_geometry,
+                           const std::vector<double>& nominal_camera) {
+  if (!summary.covariance_ok) return 0;
+  double largest = 0;
+  const auto nominal = PackRigGeometry(nominal_geometry),
+             estimate = PackRigGeometry(summary.geometry);
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    const double sigma = summary.geometry_stddev[i];
+    if (!summary.geometry_refined[i] || !(sigma > 0)) continue;
+    largest = std::max(largest, std::abs(estimate[i] - nominal[i]) / sigma);
+  }
+  for (size_t i = 0;
+       i < summary.camera_params.size() && i < summary.camera_stddev.size() &&
+       i < nominal_camera.size();
+       ++i) {
+    const double sigma = summary.camera_stddev[i];
+    if (!(sigma > 0)) continue;
+    largest = std::max(
+        largest,
+        std::abs(summary.camera_params[i] - nominal_camera[i]) / sigma);
+  }
+  return largest;
+}
+
+bool KeepNominalRigUnlessSignificant(const RigConfig& nominal,
+                                     const RigBundleAdjustmentOptions& options,
+                                     Reconstruction* reconstruction,
+                                     RigBundleAdjustmentSummary* summary) {
+  const std::vector<double> nominal_camera =
+      RigModel(nominal).MakeCamera().params;
+  summary->largest_change_sigmas =
+      LargestChangeSigmas(*summary, nominal.geometry, nominal_camera);
+  if (!summary->covariance_ok || !(options.min_significance_sigmas > 0) ||
+      summary->largest_change_sigmas >= options.min_significance_sigmas) {
+    return false;
+  }
+  reconstruction->camera(reconstruction->cameras().begin()->first).params =
+      nominal_camera;
+  RigBundleAdjustmentOptions hold = options;
+  hold.refine_tilt_zero_offset = hold.refine_tilt_scale = false;
+  hold.refine_pan_scale = hold.refine_pan_axis_tilt = false;
+  hold.refine_pan_axis_offset = hold.refine_camera_rotation = false;
+  hold.refine_camera_offset = hold.refine_distance = false;
+  hold.refine_focal_length = hold.refine_principal_point = false;
+  hold.refine_extra_params = false;
+  hold.compute_covariance = false;
+  RigBundleAdjust(RigModel(nominal), hold, reconstruction, &nominal.geometry);
+  summary->geometry = nominal.geometry;
+  summary->camera_params = nominal_camera;
+  summary->kept_nominal = true;
+  return true;
+}
+
 std::string RigBundleAdjustmentSummary::FullReport() const {
   std::ostringstream out;
   out.precision(6);
@@ -308,6 +369,15 @@ std::string RigBundleAdjustmentSummary::FullReport() const {
     out << "  camera param " << i << ": " << initial_camera_params[i] << " -> "
         << camera_params[i];
     if (covariance_ok) out << " +- " << camera_stddev[i];
+    out << "\n";
+  }
+  if (covariance_ok) {
+    out << "  largest change from the nominal rig: " << largest_change_sigmas
+        << " sigma";
+    if (kept_nominal) {
+      out << ": not significant, the nominal rig is kept (points adjusted "
+             "alone)";
+    }
     out << "\n";
   }
   for (const std::string& v : report.flagged_views)

@@ -61,6 +61,18 @@ struct RigBundleAdjustmentOptions {
   // Views whose mean residual exceeds this multiple of the median view's are
   // flagged.
   double flag_factor = 3.0;
+  // A refinement is kept only when some estimated parameter moved from
+  // rig.yaml's value by at least this many of its standard deviations;
+  // otherwise the images do not show that the rig differs from its nominal
+  // values, and the nominal rig is kept (points adjusted alone). Checked
+  // where the covariance is computed (the refine command's last round); 0
+  // keeps every refinement. On an exact simulated rig photographed at
+  // 640x480, refinement moved the focal length by +2.9 % (0.9 sigma) and
+  // the poses by 0.24 deg / 0.49 mm, after which true points reprojected
+  // 6 px off. The largest change is a maximum over about eight parameters,
+  // and on exact rigs it reaches 1.2-3.0 sigma (the unit test's scenes),
+  // so the bar is 3 rather than 2.
+  double min_significance_sigmas = 3.0;
 
   bool Check(std::string* error) const;
 };
@@ -72,6 +84,12 @@ struct RigBundleAdjustmentSummary {
   std::array<bool, kNumRigGeometryParams> geometry_refined{};
   std::vector<double> initial_camera_params, camera_params, camera_stddev;
   bool covariance_ok = false;
+  // The largest change of an estimated parameter (rig geometry and focal
+  // length) from the nominal rig, in its standard deviations; 0 without a
+  // covariance.
+  double largest_change_sigmas = 0;
+  // The change was below min_significance_sigmas: the nominal rig was kept.
+  bool kept_nominal = false;
 
   // A readable report: residuals, parameters with standard deviations.
   std::string FullReport() const;
@@ -83,6 +101,25 @@ struct RigBundleAdjustmentSummary {
   // to recalibrate the rig for the next specimen.
   std::string RigYamlFragment(const RigConfig& base) const;
 };
+
+// The largest |estimate - nominal| / stddev over the estimated rig
+// parameters and camera parameters of `summary` (0 without a covariance).
+// `nominal_geometry` and `nominal_camera` are rig.yaml's values.
+double LargestChangeSigmas(const RigBundleAdjustmentSummary& summary,
+                           const RigGeometry& nominal_geometry,
+                           const std::vector<double>& nominal_camera);
+
+// The significance test of min_significance_sigmas, after an adjustment
+// that computed the covariance (`summary`, of `reconstruction`): when no
+// estimated parameter moved from `nominal` by that many standard
+// deviations, puts the nominal rig's camera and poses back, adjusts the
+// points alone on them, and marks the summary (kept_nominal, geometry and
+// camera parameters nominal). Sets summary->largest_change_sigmas either
+// way. Returns whether the nominal rig was kept.
+bool KeepNominalRigUnlessSignificant(const RigConfig& nominal,
+                                     const RigBundleAdjustmentOptions& options,
+                                     Reconstruction* reconstruction,
+                                     RigBundleAdjustmentSummary* summary);
 
 // Adjusts `reconstruction` in place: points, the shared camera (all images
 // must share one) and every image's pose, which becomes the rig pose of the

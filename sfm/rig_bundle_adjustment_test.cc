@@ -1,5 +1,6 @@
 #include "sfm/rig_bundle_adjustment.h"
 
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -90,6 +91,43 @@ TEST(RigBundleAdjustment, RecoversThePerturbedRig) {
               summary.geometry.pan_axis_tilt_deg.x(), 1e-6);
   EXPECT_NEAR(pasted.geometry.camera_rotation_deg.z(),
               summary.geometry.camera_rotation_deg.z(), 1e-6);
+}
+
+TEST(RigBundleAdjustment, KeepsTheNominalRigUnlessAChangeIsSignificant) {
+  const RigModel nominal(testing::SmallRig());
+  // An exact rig seen through few, noisy tracks: whatever the adjustment
+  // moves is noise, and the nominal rig (here the truth) is kept.
+  {
+    const Reconstruction observed =
+        testing::MakeObservedScene(nominal, 30, 1.5, 4);
+    Reconstruction estimate = StartFromNominal(observed, nominal, 2);
+    RigBundleAdjustmentSummary summary =
+        RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &estimate);
+    ASSERT_TRUE(summary.covariance_ok);
+    const bool kept = KeepNominalRigUnlessSignificant(
+        nominal.config(), RigBundleAdjustmentOptions{}, &estimate, &summary);
+    std::printf("exact rig: largest change %.2f sigma\n",
+                summary.largest_change_sigmas);
+    EXPECT_TRUE(kept) << summary.FullReport();
+    EXPECT_LT(summary.largest_change_sigmas, 3.0);
+    const PoseErrors after = Compare(estimate, observed);
+    EXPECT_LT(after.max_rotation_deg, 1e-9);
+    EXPECT_LT(after.max_centre_mm, 1e-9);
+  }
+  // A perturbed rig seen through many tracks: the change is significant
+  // and stays.
+  {
+    const RigModel truth(testing::PerturbedRig(testing::SmallRig()));
+    const Reconstruction observed =
+        testing::MakeObservedScene(truth, 800, 0.3, 1);
+    Reconstruction estimate = StartFromNominal(observed, nominal, 2);
+    RigBundleAdjustmentSummary summary =
+        RigBundleAdjust(nominal, RigBundleAdjustmentOptions{}, &estimate);
+    EXPECT_FALSE(KeepNominalRigUnlessSignificant(
+        nominal.config(), RigBundleAdjustmentOptions{}, &estimate, &summary));
+    EXPECT_GT(summary.largest_change_sigmas, 10.0);
+    EXPECT_LT(Compare(estimate, observed).max_rotation_deg, 0.02);
+  }
 }
 
 TEST(RigBundleAdjustment, EquivalentParametersStillGiveTruePoses) {
