@@ -33,6 +33,7 @@
 #include "core/rig_config_io.h"
 #include "sfm/prior_bundle_adjustment.h"
 #include "sfm/rig_bundle_adjustment.h"
+#include "sfm/rig_refinement_rounds.h"
 #include "sfm/synthetic_tracks.h"
 #include "synth/pose_metrics.h"
 #include "synth/specimen_folder.h"
@@ -125,19 +126,13 @@ int main(int argc, char** argv) {
       for (int run = 0; run < runs; ++run) {
         double solve = 0;
         ReconstructionAdjuster adjuster;
-        auto current = std::make_shared<RigConfig>(nominal);
+        std::shared_ptr<RigRefinementRounds> rig_rounds;
         if (adjust == "rig") {
-          adjuster = [&, current](int round, Reconstruction* r) {
-            RigBundleAdjustmentOptions rig_options;
-            rig_options.compute_covariance = round == options.rounds - 1;
-            rig_summary = RigBundleAdjust(RigModel(*current), rig_options, r,
-                                          &nominal.geometry);
-            // As `ento3d refine --refiner rig` does.
-            KeepNominalRigUnlessSignificant(nominal, rig_options, r,
-                                            &rig_summary);
-            current->geometry = rig_summary.geometry;
-            solve += rig_summary.report.solve_seconds;
-            return rig_summary.FullReport();
+          // As `ento3d refine --refiner rig` does.
+          rig_rounds = std::make_shared<RigRefinementRounds>(
+              nominal, RigBundleAdjustmentOptions{}, options.rounds);
+          adjuster = [rig_rounds](int round, Reconstruction* r) {
+            return rig_rounds->Adjust(round, r);
           };
         } else if (adjust == "prior") {
           adjuster = [&](int, Reconstruction* r) {
@@ -159,6 +154,10 @@ int main(int argc, char** argv) {
         const ColmapRefineSummary s =
             RefineWithColmap(folder, options, adjuster);
         row.seconds.push_back(SecondsSince(t0));
+        if (rig_rounds) {
+          rig_summary = rig_rounds->last();
+          solve = rig_rounds->solve_seconds();
+        }
         row.solve_seconds.push_back(solve);
         row.reprojection_px = s.reprojection_after_px;
         row.points = s.final_points;
@@ -222,7 +221,7 @@ int main(int argc, char** argv) {
         "dev | |est-equivalent|/std |\n|---|---|---|---|---|---|---|\n");
     const auto nominal_p = PackRigGeometry(nominal.geometry);
     const auto true_p = PackRigGeometry(true_rig.geometry);
-    const auto est_p = PackRigGeometry(rig_summary.geometry);
+    const auto est_p = PackRigGeometry(rig_summary.estimated_geometry);
     // The true rig in the estimated parameters: the same adjustment from
     // the nominal rig on noise-free tracks of the true rig. Held parameters
     // (tilt zero offset, camera offset) are absorbed the same way, so the
@@ -260,13 +259,20 @@ int main(int argc, char** argv) {
     std::printf(
         "| focal (px) | %.5g | %.5g | %.5g | %.5g | %.2g | %.2f |\n",
         RigModel(nominal).MakeCamera().params[0], true_f,
-        equivalent.camera_params[0], rig_summary.camera_params[0],
+        equivalent.camera_params[0], rig_summary.estimated_camera_params[0],
         rig_summary.camera_stddev.empty() ? 0.0 : rig_summary.camera_stddev[0],
         rig_summary.camera_stddev.empty() || rig_summary.camera_stddev[0] <= 0
             ? 0.0
-            : std::abs(rig_summary.camera_params[0] -
+            : std::abs(rig_summary.estimated_camera_params[0] -
                        equivalent.camera_params[0]) /
                   rig_summary.camera_stddev[0]);
+    std::printf(
+        "largest change from the nominal rig %.2f sigma: %s\n",
+        rig_summary.largest_change_sigmas,
+        rig_summary.kept_nominal
+            ? "not significant, the estimate above is discarded and the "
+              "nominal rig kept"
+            : "significant, the estimate is kept");
     std::printf("\npeak memory %.0f MiB (this process or one colmap step)\n",
                 PeakRssMiB(true));
   } catch (const std::exception& e) {

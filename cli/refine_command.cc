@@ -18,6 +18,7 @@
 #include "core/rig_config_io.h"
 #include "sfm/prior_bundle_adjustment.h"
 #include "sfm/rig_bundle_adjustment.h"
+#include "sfm/rig_refinement_rounds.h"
 
 namespace fs = std::filesystem;
 
@@ -34,32 +35,6 @@ struct RefineCommandOptions {
   RigBundleAdjustmentOptions rig;
   PriorBundleAdjustmentOptions prior;
 };
-
-// The rig-model adjustment as a round of the colmap pipeline; each round
-// starts from the previous round's estimate.
-// The standard deviations are computed in the last round only (the
-// covariance costs more than the solve on a full rig).
-ReconstructionAdjuster RigAdjuster(const RigConfig& nominal,
-                                   const RigBundleAdjustmentOptions& options,
-                                   int rounds,
-                                   RigBundleAdjustmentSummary* last) {
-  auto current = std::make_shared<RigConfig>(nominal);
-  return [=](int round, Reconstruction* reconstruction) {
-    RigBundleAdjustmentOptions round_options = options;
-    round_options.compute_covariance =
-        options.compute_covariance && round == rounds - 1;
-    *last = RigBundleAdjust(RigModel(*current), round_options, reconstruction,
-                            &nominal.geometry);
-    current->geometry = last->geometry;
-    last->initial_geometry = nominal.geometry;
-    last->initial_camera_params = RigModel(nominal).MakeCamera().params;
-    if (KeepNominalRigUnlessSignificant(nominal, options, reconstruction,
-                                        last)) {
-      current->geometry = nominal.geometry;
-    }
-    return last->FullReport();
-  };
-}
 
 ReconstructionAdjuster PriorAdjuster(const fs::path& prior_model,
                                      const PriorBundleAdjustmentOptions& o) {
@@ -94,10 +69,13 @@ void RunRefine(RefineCommandOptions options) {
   options.prior.position_sigma_mm = sigmas.position_mm;
 
   ReconstructionAdjuster adjuster;
-  RigBundleAdjustmentSummary rig_summary;
+  std::shared_ptr<RigRefinementRounds> rig_rounds;
   if (options.refiner == "rig") {
-    adjuster =
-        RigAdjuster(rig, options.rig, options.colmap.rounds, &rig_summary);
+    rig_rounds =
+        std::make_shared<RigRefinementRounds>(rig, options.rig, colmap.rounds);
+    adjuster = [rig_rounds](int round, Reconstruction* reconstruction) {
+      return rig_rounds->Adjust(round, reconstruction);
+    };
   } else if (options.refiner == "prior") {
     adjuster = PriorAdjuster(folder / "colmap" / "sparse" / "0", options.prior);
   }
@@ -108,10 +86,15 @@ void RunRefine(RefineCommandOptions options) {
     std::printf("%s", summary.adjuster_reports.back().c_str());
   }
   if (options.refiner == "rig") {
+    const RigBundleAdjustmentSummary& rig_summary = rig_rounds->last();
     const fs::path fragment = summary.output / "rig_refined.yaml";
+    const fs::path parameters = summary.output / "rig_refined.json";
     WriteFileAtomically(fragment, rig_summary.RigYamlFragment(rig));
-    std::printf("wrote %s (paste into rig.yaml to recalibrate the rig)\n",
-                fragment.string().c_str());
+    WriteFileAtomically(parameters, rig_summary.ToJson());
+    std::printf(
+        "wrote %s (paste into rig.yaml to recalibrate the rig) and %s (each "
+        "parameter's estimate, standard deviation and significance)\n",
+        fragment.string().c_str(), parameters.string().c_str());
   }
   std::printf("wrote %s (%s model) and %s\n", summary.output.string().c_str(),
               ModelFormatName(colmap.output_format).c_str(),

@@ -4,6 +4,7 @@ add_library(ento3d_sfm
   adjustment_report.cc
   prior_bundle_adjustment.cc
   rig_bundle_adjustment.cc
+  rig_refinement_rounds.cc
   rig_view_cost.cc
   solver_setup.cc
   feature_detection.cc
@@ -15,7 +16,7 @@ add_library(ento3d_sfm
   pair_selection.cc
   sequence_sfm.cc
 )
-target_link_libraries(ento3d_sfm PUBLIC ento3d_core PRIVATE Ceres::ceres)
+target_link_libraries(ento3d_sfm PUBLIC ento3d_core PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 # Features, tracking and geometry of the uncalibrated SfM.
 target_link_libraries(ento3d_sfm PUBLIC opencv_imgproc opencv_features2d
                       PRIVATE opencv_calib3d opencv_objdetect opencv_video)
@@ -30,3 +31,5 @@ ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ent
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm rig_refinement_rounds SOURCES rig_refinement_rounds_test.cc synthetic_tracks.cc
+                LIBS ento3d_sfm nlohmann_json::nlohmann_json)

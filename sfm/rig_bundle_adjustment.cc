@@ -3,10 +3,12 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <sstream>
 
 #include <ceres/ceres.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/logging.h"
@@ -22,6 +24,11 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 // Indices of the packed geometry that stay at their prior values.
 std::vector<int> FixedGeometry(const RigBundleAdjustmentOptions& o) {
+  if (o.adjust_points_only) {
+    std::vector<int> all(kNumRigGeometryParams);
+    std::iota(all.begin(), all.end(), 0);
+    return all;
+  }
   std::vector<int> fixed = {kRigPanZeroOffset, kRigPanAxisOffsetZ, kRigRailStep,
                             kRigRailDirectionX, kRigRailDirectionY};
   auto hold = [&](bool refine, std::initializer_list<int> indices) {
@@ -142,7 +149,7 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   std::set<double> tilts;
   for (const auto& [id, view] : view_of) tilts.insert(view->tilt_deg);
   Require<OptionError>(
-      tilts.size() > 1 ||
+      tilts.size() > 1 || options.adjust_points_only ||
           !(options.refine_pan_axis_tilt && options.refine_camera_rotation),
       "rig adjustment: all ", view_of.size(), " adjusted views are at tilt ",
       *tilts.begin(),
@@ -157,7 +164,10 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   std::array<double, kNumRigGeometryParams> geometry =
       PackRigGeometry(rig.config().geometry);
   const double slice = rig.config().acquisition.reference_slice;
-  const bool corrections = options.per_view_rotation_sigma_deg > 0;
+  const bool corrections =
+      options.per_view_rotation_sigma_deg > 0 && !options.adjust_points_only;
+  const bool refine_focal =
+      options.refine_focal_length && !options.adjust_points_only;
   std::map<image_t, Correction> correction;
 
   // Declared before the problem, whose cost functions point into it.
@@ -215,7 +225,7 @@ RigBundleAdjustmentSummary RigBundleAdjust(
                             GeometryPriorWeights(options)),
       nullptr, geometry.data());
   const std::vector<double> nominal_camera = rig.MakeCamera().params;
-  if (options.prior_sigma_focal > 0 && options.refine_focal_length &&
+  if (options.prior_sigma_focal > 0 && refine_focal &&
       nominal_camera.size() == camera.params.size()) {
     std::vector<double> weight(camera.params.size(), 0.0);
     VisitCameraModel(camera.model_id, [&](auto m) {
@@ -228,9 +238,10 @@ RigBundleAdjustmentSummary RigBundleAdjust(
   const std::vector<int> fixed_geometry = FixedGeometry(options);
   HoldParameters(&problem, geometry.data(), kNumRigGeometryParams,
                  fixed_geometry);
+  const bool points_only = options.adjust_points_only;
   const std::vector<int> fixed_camera = FixedCameraParams(
-      camera, options.refine_focal_length, options.refine_principal_point,
-      options.refine_extra_params);
+      camera, refine_focal, options.refine_principal_point && !points_only,
+      options.refine_extra_params && !points_only);
   HoldParameters(&problem, camera.params.data(),
                  static_cast<int>(camera.params.size()), fixed_camera);
   const bool usable = SolveAndRecord(options.max_iterations,
@@ -242,7 +253,7 @@ RigBundleAdjustmentSummary RigBundleAdjust(
         fixed_geometry.end();
   }
   summary.camera_stddev.assign(camera.params.size(), 0.0);
-  if (options.compute_covariance && usable) {
+  if (options.compute_covariance && usable && !points_only) {
     ceres::Covariance::Options cov_options;
     cov_options.num_threads = options.num_threads;
     cov_options.algorithm_type = ceres::SPARSE_QR;
@@ -285,45 +296,47 @@ RigBundleAdjustmentSummary RigBundleAdjust(
     if (c != correction.end()) pose = CorrectedPose(pose, c->second);
     reconstruction->image(id).cam_from_world = pose;
   }
-  summary.geometry = adjusted.geometry;
-  summary.camera_params = camera.params;
+  summary.geometry = summary.estimated_geometry = adjusted.geometry;
+  summary.camera_params = summary.estimated_camera_params = camera.params;
   FinishAdjustmentReport(options.flag_factor, reconstruction, &report);
   return summary;
 }
 
-double LargestChangeSigmas(const RigBundleAdjustmentSummary& summary,
-                           const RigGeometry& nominal_geometry,
-                           const std::vector<double>& nominal_camera) {
-  if (!summary.covariance_ok) return 0;
-  double largest = 0;
+void ComputeChangeSigmas(const RigGeometry& nominal_geometry,
+                         const std::vector<double>& nominal_camera,
+                         RigBundleAdjustmentSummary* summary) {
+  RigBundleAdjustmentSummary& s = *summary;
+  s.geometry_change_sigmas.fill(0);
+  s.camera_change_sigmas.assign(s.estimated_camera_params.size(), 0);
+  s.largest_change_sigmas = 0;
+  if (!s.covariance_ok) return;
+  auto change = [&](double estimate, double nominal, double sigma) {
+    const double k = sigma > 0 ? std::abs(estimate - nominal) / sigma : 0;
+    s.largest_change_sigmas = std::max(s.largest_change_sigmas, k);
+    return k;
+  };
   const auto nominal = PackRigGeometry(nominal_geometry),
-             estimate = PackRigGeometry(summary.geometry);
+             estimate = PackRigGeometry(s.estimated_geometry);
   for (int i = 0; i < kNumRigGeometryParams; ++i) {
-    const double sigma = summary.geometry_stddev[i];
-    if (!summary.geometry_refined[i] || !(sigma > 0)) continue;
-    largest = std::max(largest, std::abs(estimate[i] - nominal[i]) / sigma);
+    if (!s.geometry_refined[i]) continue;
+    s.geometry_change_sigmas[i] =
+        change(estimate[i], nominal[i], s.geometry_stddev[i]);
   }
-  for (size_t i = 0;
-       i < summary.camera_params.size() && i < summary.camera_stddev.size() &&
-       i < nominal_camera.size();
+  for (size_t i = 0; i < s.camera_change_sigmas.size() &&
+                     i < s.camera_stddev.size() && i < nominal_camera.size();
        ++i) {
-    const double sigma = summary.camera_stddev[i];
-    if (!(sigma > 0)) continue;
-    largest = std::max(
-        largest,
-        std::abs(summary.camera_params[i] - nominal_camera[i]) / sigma);
+    s.camera_change_sigmas[i] = change(s.estimated_camera_params[i],
+                                       nominal_camera[i], s.camera_stddev[i]);
   }
-  return largest;
 }
 
 bool KeepNominalRigUnlessSignificant(const RigConfig& nominal,
                                      const RigBundleAdjustmentOptions& options,
                                      Reconstruction* reconstruction,
                                      RigBundleAdjustmentSummary* summary) {
-  const std::vector<double> nominal_camera =
-      RigModel(nominal).MakeCamera().params;
-  summary->largest_change_sigmas =
-      LargestChangeSigmas(*summary, nominal.geometry, nominal_camera);
+  const RigModel nominal_rig(nominal);
+  const std::vector<double> nominal_camera = nominal_rig.MakeCamera().params;
+  ComputeChangeSigmas(nominal.geometry, nominal_camera, summary);
   if (!summary->covariance_ok || !(options.min_significance_sigmas > 0) ||
       summary->largest_change_sigmas >= options.min_significance_sigmas) {
     return false;
@@ -331,14 +344,15 @@ bool KeepNominalRigUnlessSignificant(const RigConfig& nominal,
   reconstruction->camera(reconstruction->cameras().begin()->first).params =
       nominal_camera;
   RigBundleAdjustmentOptions hold = options;
-  hold.refine_tilt_zero_offset = hold.refine_tilt_scale = false;
-  hold.refine_pan_scale = hold.refine_pan_axis_tilt = false;
-  hold.refine_pan_axis_offset = hold.refine_camera_rotation = false;
-  hold.refine_camera_offset = hold.refine_distance = false;
-  hold.refine_focal_length = hold.refine_principal_point = false;
-  hold.refine_extra_params = false;
-  hold.compute_covariance = false;
-  RigBundleAdjust(RigModel(nominal), hold, reconstruction, &nominal.geometry);
+  hold.adjust_points_only = true;
+  const RigBundleAdjustmentSummary held =
+      RigBundleAdjust(nominal_rig, hold, reconstruction, &nominal.geometry);
+  // The residuals are those of the model handed on: after the points-only
+  // adjustment on the nominal rig.
+  summary->report.after = held.report.after;
+  summary->report.views = held.report.views;
+  summary->report.flagged_views = held.report.flagged_views;
+  summary->report.solve_seconds += held.report.solve_seconds;
   summary->geometry = nominal.geometry;
   summary->camera_params = nominal_camera;
   summary->kept_nominal = true;
@@ -355,28 +369,35 @@ std::string RigBundleAdjustmentSummary::FullReport() const {
       << " -> " << report.after.median_px << ", p90 " << report.before.p90_px
       << " -> " << report.after.p90_px << "\n"
       << "  " << report.termination << "\n";
+  // One parameter: start -> estimate +- sigma (change from nominal).
+  auto line = [&](const std::string& name, double start, double estimate,
+                  double sigma, double change) {
+    out << "  " << name << ": " << start << " -> " << estimate;
+    if (covariance_ok) out << " +- " << sigma << " (" << change << " sigma)";
+    out << "\n";
+  };
   const auto initial = PackRigGeometry(initial_geometry),
-             final = PackRigGeometry(geometry);
+             estimate = PackRigGeometry(estimated_geometry);
   for (int i = 0; i < kNumRigGeometryParams; ++i) {
     if (!geometry_refined[i]) continue;
-    out << "  " << RigGeometryParamName(i) << ": " << initial[i] << " -> "
-        << final[i];
-    if (covariance_ok) out << " +- " << geometry_stddev[i];
-    out << "\n";
+    line(RigGeometryParamName(i), initial[i], estimate[i], geometry_stddev[i],
+         geometry_change_sigmas[i]);
   }
-  for (size_t i = 0; i < camera_params.size(); ++i) {
-    if (camera_params[i] == initial_camera_params[i]) continue;
-    out << "  camera param " << i << ": " << initial_camera_params[i] << " -> "
-        << camera_params[i];
-    if (covariance_ok) out << " +- " << camera_stddev[i];
-    out << "\n";
+  for (size_t i = 0;
+       i < estimated_camera_params.size() && i < initial_camera_params.size();
+       ++i) {
+    if (estimated_camera_params[i] == initial_camera_params[i]) continue;
+    line("camera param " + std::to_string(i), initial_camera_params[i],
+         estimated_camera_params[i],
+         i < camera_stddev.size() ? camera_stddev[i] : 0,
+         i < camera_change_sigmas.size() ? camera_change_sigmas[i] : 0);
   }
   if (covariance_ok) {
     out << "  largest change from the nominal rig: " << largest_change_sigmas
         << " sigma";
     if (kept_nominal) {
-      out << ": not significant, the nominal rig is kept (points adjusted "
-             "alone)";
+      out << ": not significant, the estimate is discarded and the nominal "
+             "rig kept (points adjusted alone)";
     }
     out << "\n";
   }
@@ -385,6 +406,58 @@ std::string RigBundleAdjustmentSummary::FullReport() const {
   for (const std::string& v : report.excluded_views)
     out << "  excluded: " << v << "\n";
   return out.str();
+}
+
+std::string RigBundleAdjustmentSummary::ToJson() const {
+  nlohmann::ordered_json j;
+  auto residuals = [](const ResidualStats& r) {
+    return nlohmann::ordered_json{{"mean_px", r.mean_px},
+                                  {"median_px", r.median_px},
+                                  {"p90_px", r.p90_px}};
+  };
+  j["observations"] = report.residual_blocks;
+  j["iterations"] = report.iterations;
+  j["solve_seconds"] = report.solve_seconds;
+  j["reprojection_before"] = residuals(report.before);
+  j["reprojection_after"] = residuals(report.after);
+  j["covariance_ok"] = covariance_ok;
+  j["largest_change_sigmas"] = largest_change_sigmas;
+  j["kept_nominal"] = kept_nominal;
+  nlohmann::ordered_json params = nlohmann::ordered_json::array();
+  auto add = [&](const std::string& name, double nominal, double estimate,
+                 double sigma, double change, double kept) {
+    nlohmann::ordered_json p{
+        {"name", name}, {"nominal", nominal}, {"estimate", estimate}};
+    if (covariance_ok) {
+      p["stddev"] = sigma;
+      p["change_sigmas"] = change;
+    }
+    p["kept"] = kept;
+    params.push_back(std::move(p));
+  };
+  const auto initial = PackRigGeometry(initial_geometry),
+             estimate = PackRigGeometry(estimated_geometry),
+             final = PackRigGeometry(geometry);
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    if (!geometry_refined[i]) continue;
+    add(RigGeometryParamName(i), initial[i], estimate[i], geometry_stddev[i],
+        geometry_change_sigmas[i], final[i]);
+  }
+  for (size_t i = 0;
+       i < estimated_camera_params.size() && i < initial_camera_params.size() &&
+       i < camera_params.size();
+       ++i) {
+    if (estimated_camera_params[i] == initial_camera_params[i]) continue;
+    add("camera param " + std::to_string(i), initial_camera_params[i],
+        estimated_camera_params[i],
+        i < camera_stddev.size() ? camera_stddev[i] : 0,
+        i < camera_change_sigmas.size() ? camera_change_sigmas[i] : 0,
+        camera_params[i]);
+  }
+  j["parameters"] = std::move(params);
+  j["flagged_views"] = report.flagged_views;
+  j["excluded_views"] = report.excluded_views;
+  return j.dump(2) + "\n";
 }
 
 std::string RigBundleAdjustmentSummary::GeometryYamlFragment() const {

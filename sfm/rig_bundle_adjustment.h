@@ -73,6 +73,10 @@ struct RigBundleAdjustmentOptions {
   // and on exact rigs it reaches 1.2-3.0 sigma (the unit test's scenes),
   // so the bar is 3 rather than 2.
   double min_significance_sigmas = 3.0;
+  // Hold every rig parameter, the camera and the poses, and adjust the 3D
+  // points alone (the refine_* switches and per-view corrections are
+  // ignored; no covariance).
+  bool adjust_points_only = false;
 
   bool Check(std::string* error) const;
 };
@@ -84,15 +88,25 @@ struct RigBundleAdjustmentSummary {
   std::array<bool, kNumRigGeometryParams> geometry_refined{};
   std::vector<double> initial_camera_params, camera_params, camera_stddev;
   bool covariance_ok = false;
-  // The largest change of an estimated parameter (rig geometry and focal
-  // length) from the nominal rig, in its standard deviations; 0 without a
-  // covariance.
+  // Each estimated parameter's change from the nominal rig in its standard
+  // deviations (0 where held or without a covariance), and the largest of
+  // them; set by KeepNominalRigUnlessSignificant.
+  std::array<double, kNumRigGeometryParams> geometry_change_sigmas{};
+  std::vector<double> camera_change_sigmas;
   double largest_change_sigmas = 0;
-  // The change was below min_significance_sigmas: the nominal rig was kept.
+  // The change was below min_significance_sigmas: the nominal rig was kept
+  // (geometry and camera_params are nominal; the rejected estimate stays in
+  // estimated_geometry and estimated_camera_params).
   bool kept_nominal = false;
+  RigGeometry estimated_geometry;
+  std::vector<double> estimated_camera_params;
 
   // A readable report: residuals, parameters with standard deviations.
   std::string FullReport() const;
+  // The same as JSON: residuals, and per estimated parameter its nominal
+  // and estimated values, standard deviation, change in standard
+  // deviations and the value kept.
+  std::string ToJson() const;
   // The estimated geometry as a rig.yaml "geometry:" fragment to paste.
   std::string GeometryYamlFragment() const;
   // rig.yaml's "camera:" and "geometry:" sections with the estimates put
@@ -102,12 +116,13 @@ struct RigBundleAdjustmentSummary {
   std::string RigYamlFragment(const RigConfig& base) const;
 };
 
-// The largest |estimate - nominal| / stddev over the estimated rig
-// parameters and camera parameters of `summary` (0 without a covariance).
-// `nominal_geometry` and `nominal_camera` are rig.yaml's values.
-double LargestChangeSigmas(const RigBundleAdjustmentSummary& summary,
-                           const RigGeometry& nominal_geometry,
-                           const std::vector<double>& nominal_camera);
+// Fills summary->geometry_change_sigmas, camera_change_sigmas and
+// largest_change_sigmas: |estimate - nominal| / stddev of each estimated
+// parameter (0 without a covariance). `nominal_geometry` and
+// `nominal_camera` are rig.yaml's values.
+void ComputeChangeSigmas(const RigGeometry& nominal_geometry,
+                         const std::vector<double>& nominal_camera,
+                         RigBundleAdjustmentSummary* summary);
 
 // The significance test of min_significance_sigmas, after an adjustment
 // that computed the covariance (`summary`, of `reconstruction`): when no

@@ -113,6 +113,23 @@ TEST(RigBundleAdjustment, KeepsTheNominalRigUnlessAChangeIsSignificant) {
     const PoseErrors after = Compare(estimate, observed);
     EXPECT_LT(after.max_rotation_deg, 1e-9);
     EXPECT_LT(after.max_centre_mm, 1e-9);
+    EXPECT_EQ(estimate.camera(1).params, nominal.MakeCamera().params);
+    // The discarded estimate is still reported, with each parameter's
+    // change; the residuals are those of the model handed on.
+    EXPECT_NE(PackRigGeometry(summary.estimated_geometry),
+              PackRigGeometry(nominal.config().geometry));
+    EXPECT_EQ(PackRigGeometry(summary.geometry),
+              PackRigGeometry(nominal.config().geometry));
+    double largest = 0;
+    for (double k : summary.geometry_change_sigmas)
+      largest = std::max(largest, k);
+    for (double k : summary.camera_change_sigmas)
+      largest = std::max(largest, k);
+    EXPECT_DOUBLE_EQ(largest, summary.largest_change_sigmas);
+    EXPECT_NEAR(summary.report.after.mean_px,
+                ComputeResidualStats(estimate).mean_px, 1e-9);
+    EXPECT_NE(summary.FullReport().find("estimate is discarded"),
+              std::string::npos);
   }
   // A perturbed rig seen through many tracks: the change is significant
   // and stays.
@@ -128,6 +145,28 @@ TEST(RigBundleAdjustment, KeepsTheNominalRigUnlessAChangeIsSignificant) {
     EXPECT_GT(summary.largest_change_sigmas, 10.0);
     EXPECT_LT(Compare(estimate, observed).max_rotation_deg, 0.02);
   }
+}
+
+TEST(RigBundleAdjustment, PointsOnlyHoldsTheRigAndTheCamera) {
+  const RigModel nominal(testing::SmallRig());
+  const RigModel truth(testing::PerturbedRig(testing::SmallRig()));
+  const Reconstruction observed =
+      testing::MakeObservedScene(truth, 200, 0.3, 1);
+  Reconstruction estimate = StartFromNominal(observed, nominal, 2);
+  const Reconstruction start = estimate;
+  RigBundleAdjustmentOptions options;
+  options.adjust_points_only = true;
+  options.per_view_rotation_sigma_deg = 0.1;  // ignored when points only
+  options.per_view_position_sigma_mm = 0.1;
+  const RigBundleAdjustmentSummary summary =
+      RigBundleAdjust(nominal, options, &estimate);
+  EXPECT_LT(Compare(estimate, start).max_rotation_deg, 1e-12);
+  EXPECT_LT(Compare(estimate, start).max_centre_mm, 1e-12);
+  EXPECT_EQ(estimate.camera(1).params, start.camera(1).params);
+  for (bool refined : summary.geometry_refined) EXPECT_FALSE(refined);
+  EXPECT_FALSE(summary.covariance_ok);
+  // The points moved to fit the held poses.
+  EXPECT_LT(summary.report.after.mean_px, summary.report.before.mean_px);
 }
 
 TEST(RigBundleAdjustment, EquivalentParametersStillGiveTruePoses) {

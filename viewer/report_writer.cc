@@ -221,6 +221,45 @@ std::string StepsTable(const fs::path& folder) {
          "counted)</td></tr></table>\n";
 }
 
+// The rig refiner's estimate per parameter (sparse/rig_refined.json), and
+// whether it was significant enough to be kept.
+std::string RigRefinementTable(const fs::path& folder) {
+  const fs::path path = folder / "sparse" / "rig_refined.json";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "";
+  const json rig = json::parse(ReadFileToString(path), nullptr, false);
+  if (rig.is_discarded() || !rig.contains("parameters"))
+    return Note(path.string() + " is not readable");
+  auto number = [](const json& p, const char* key, const char* format) {
+    if (!p.contains(key) || !p[key].is_number()) return std::string("-");
+    char text[48];
+    std::snprintf(text, sizeof(text), format, p[key].get<double>());
+    return std::string(text);
+  };
+  char largest[32];
+  std::snprintf(largest, sizeof(largest), "%.2f",
+                rig.value("largest_change_sigmas", 0.0));
+  std::string html = StrCat(
+      "<p>Rig refiner: the largest change from rig.yaml's values is ", largest,
+      " standard deviations; ",
+      rig.value("kept_nominal", false)
+          ? "not significant, so the nominal rig is kept and the estimate "
+            "below discarded."
+          : "the estimate is kept.",
+      "</p>\n<table id=\"rig-parameters\"><tr><th>parameter</th>"
+      "<th>nominal</th><th>estimate</th><th>std dev</th>"
+      "<th>change (std dev)</th><th>kept</th></tr>\n");
+  for (const json& p : rig["parameters"]) {
+    html += "<tr><td>" + HtmlEscape(p.value("name", "")) + "</td><td>" +
+            number(p, "nominal", "%.6g") + "</td><td>" +
+            number(p, "estimate", "%.6g") + "</td><td>" +
+            number(p, "stddev", "%.2g") + "</td><td>" +
+            number(p, "change_sigmas", "%.2f") + "</td><td>" +
+            number(p, "kept", "%.6g") + "</td></tr>\n";
+  }
+  return html + "</table>\n";
+}
+
 std::string JsonFileTable(const fs::path& path, const std::string& id,
                           const std::string& missing) {
   std::error_code ec;
@@ -346,7 +385,7 @@ ReportSummary WriteReport(const fs::path& folder, const ReportInputs& inputs,
   body += Section("stack-section", "A focus stack",
                   FocusStackSection(folder, options));
   body += Section("poses-section", "Camera poses before and after refinement",
-                  CameraPlot(inputs));
+                  CameraPlot(inputs) + RigRefinementTable(folder));
   body += Section("reprojection-section", "Reprojection errors",
                   inputs.reprojection_errors.empty()
                       ? Note("No refined model with observations in sparse/.")

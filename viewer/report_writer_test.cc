@@ -34,6 +34,11 @@ fs::path MakeFolder(const std::string& name) {
   WriteFileAtomically(dir / "logs" / "run.json",
                       R"({"state": "running", "step": "report", "error": "",
                           "steps": {"densify": {"state": "done", "seconds": 4.5}}})");
+  WriteFileAtomically(dir / "sparse" / "rig_refined.json",
+                      R"({"largest_change_sigmas": 1.25, "kept_nominal": true,
+                          "parameters": [{"name": "pan_axis_tilt_deg.x",
+                          "nominal": 0, "estimate": 0.012, "stddev": 0.01,
+                          "change_sigmas": 1.2, "kept": 0}]})");
   return dir;
 }
 
@@ -58,7 +63,10 @@ TEST(ReportWriter, WritesEverySectionWithWhatTheFolderHas) {
        {"id=\"measurements\"", "surface_area_mm2", "id=\"eval-cloud\"",
         "id=\"steps\"", "<td>densify</td><td>done</td><td>4.5</td>",
         "2 focus slices", "moved by 0.5", "3 observations", "median 0.3",
-        "id=\"viewer-canvas\"", "\"count\":10", "<\\/script>"})
+        "id=\"viewer-canvas\"", "\"count\":10", "<\\/script>",
+        "id=\"rig-parameters\"", "1.25 standard deviations; not significant",
+        "<td>pan_axis_tilt_deg.x</td><td>0</td><td>0.012</td><td>0.01</td>"
+        "<td>1.20</td><td>0</td>"})
     EXPECT_NE(html.find(needle), std::string::npos) << needle;
   EXPECT_EQ(html.find("'</script>'"), std::string::npos);
 }
