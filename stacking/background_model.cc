@@ -115,21 +115,28 @@ std::vector<cv::Mat> PlainBorderSeeds(const cv::Mat& small,
   cv::blur(gray.mul(gray), mean_sq, cv::Size(5, 5));
   cv::Mat deviation;
   cv::sqrt(cv::max(mean_sq - mean.mul(mean), 0.0), deviation);
-  // Flat: within twice the flattest quarter's deviation (noise, vignetting).
-  std::vector<double> border_deviation;
+  // The border's pixels, once: where they are and how textured.
+  struct BorderPixel {
+    cv::Point at;
+    float deviation;
+  };
+  std::vector<BorderPixel> border_pixels;
   for (int y = 0; y < small.rows; ++y) {
     for (int x = 0; x < small.cols; ++x) {
       if (border.at<uchar>(y, x)) {
-        border_deviation.push_back(deviation.at<float>(y, x));
+        border_pixels.push_back({{x, y}, deviation.at<float>(y, x)});
       }
     }
   }
-  if (border_deviation.empty()) return {border.clone()};
-  std::nth_element(border_deviation.begin(),
-                   border_deviation.begin() + border_deviation.size() / 4,
-                   border_deviation.end());
+  if (border_pixels.empty()) return {border.clone()};
+  // Flat: within twice the flattest quarter's deviation (noise, vignetting).
+  std::vector<float> deviations;
+  for (const BorderPixel& p : border_pixels) deviations.push_back(p.deviation);
+  std::nth_element(deviations.begin(),
+                   deviations.begin() + deviations.size() / 4,
+                   deviations.end());
   const float flat_limit = static_cast<float>(
-      std::max(2.0, 2.0 * border_deviation[border_deviation.size() / 4]));
+      std::max(2.0, 2.0 * deviations[deviations.size() / 4]));
   // Dominant colours of the flat border pixels: a coarse histogram, 16
   // grey levels per bin and channel; a mode takes its neighbouring bins
   // too (colours near a bin edge).
@@ -147,18 +154,18 @@ std::vector<cv::Mat> PlainBorderSeeds(const cv::Mat& small,
     return std::abs(a[0] - b[0]) <= 1 && std::abs(a[1] - b[1]) <= 1 &&
            std::abs(a[2] - b[2]) <= 1;
   };
+  struct FlatPixel {
+    cv::Point at;
+    cv::Vec3i bin;
+  };
+  std::vector<FlatPixel> flat;
   std::vector<int> histogram(kBins * kBins * kBins, 0);
-  std::vector<cv::Vec3i> flat_bins;
-  for (int y = 0; y < small.rows; ++y) {
-    for (int x = 0; x < small.cols; ++x) {
-      if (!border.at<uchar>(y, x) || deviation.at<float>(y, x) > flat_limit) {
-        continue;
-      }
-      flat_bins.push_back(bin_of(small.at<cv::Vec3f>(y, x)));
-      ++histogram[index(flat_bins.back())];
-    }
+  for (const BorderPixel& p : border_pixels) {
+    if (p.deviation > flat_limit) continue;
+    flat.push_back({p.at, bin_of(small.at<cv::Vec3f>(p.at))});
+    ++histogram[index(flat.back().bin)];
   }
-  if (flat_bins.empty()) return {border.clone()};
+  if (flat.empty()) return {border.clone()};
   auto mode_of = [&](const std::vector<int>& h) {
     const int i =
         static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
@@ -168,41 +175,32 @@ std::vector<cv::Mat> PlainBorderSeeds(const cv::Mat& small,
   // The second mode among the flat pixels the first does not take.
   std::vector<int> rest(histogram.size(), 0);
   int rest_count = 0;
-  for (const cv::Vec3i& b : flat_bins) {
-    if (near(b, first)) continue;
-    ++rest[index(b)];
+  for (const FlatPixel& p : flat) {
+    if (near(p.bin, first)) continue;
+    ++rest[index(p.bin)];
     ++rest_count;
   }
+  // Each flat pixel goes to the first mode near its colour; the first
+  // mode's seed excludes nothing, the second's excludes the first's.
   std::vector<cv::Vec3i> modes = {first};
-  if (rest_count > 0) {
-    const cv::Vec3i second = mode_of(rest);
-    int second_count = 0;
-    for (const cv::Vec3i& b : flat_bins) {
-      second_count += !near(b, first) && near(b, second);
-    }
-    if (second_count >= second_mode_share * flat_bins.size()) {
-      modes.push_back(second);
+  if (rest_count > 0) modes.push_back(mode_of(rest));
+  std::vector<cv::Mat> seeds(modes.size());
+  std::vector<int> counts(modes.size(), 0);
+  for (cv::Mat& seed : seeds)
+    seed = cv::Mat(small.size(), CV_8U, cv::Scalar(0));
+  for (const FlatPixel& p : flat) {
+    for (size_t m = 0; m < modes.size(); ++m) {
+      if (!near(p.bin, modes[m])) continue;
+      seeds[m].at<uchar>(p.at) = 255;
+      ++counts[m];
+      break;
     }
   }
-  std::vector<cv::Mat> seeds;
-  for (const cv::Vec3i& mode : modes) {
-    cv::Mat seed(small.size(), CV_8U, cv::Scalar(0));
-    for (int y = 0; y < small.rows; ++y) {
-      for (int x = 0; x < small.cols; ++x) {
-        if (border.at<uchar>(y, x) && deviation.at<float>(y, x) <= flat_limit &&
-            near(bin_of(small.at<cv::Vec3f>(y, x)), mode)) {
-          seed.at<uchar>(y, x) = 255;
-        }
-      }
-    }
-    // The first mode's seed excludes nothing; the second excludes the first.
-    if (!seeds.empty()) seed &= ~seeds.front();
-    // Too few to fit a field: the whole border, as before this selection.
-    if (cv::countNonZero(seed) < kMinSeedPixels) {
-      if (seeds.empty()) return {border.clone()};
-      continue;
-    }
-    seeds.push_back(seed);
+  // Too few to fit a field: the whole border, as before this selection.
+  if (counts[0] < kMinSeedPixels) return {border.clone()};
+  if (modes.size() > 1 && (counts[1] < second_mode_share * flat.size() ||
+                           counts[1] < kMinSeedPixels)) {
+    seeds.pop_back();
   }
   return seeds;
 }
