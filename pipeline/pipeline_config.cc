@@ -244,7 +244,7 @@ std::string PipelineConfigToYaml(const PipelineConfig& config,
           << "  # simulated rig instead of the hardware (default true)\n";
     } else if (section == "refine") {
       out << "    refiner: " << config.refiner
-          << "  # colmap, rig, prior or none (skip refine) (default colmap)\n";
+          << "  # colmap, rig, prior or none (skip refine) (default rig)\n";
     }
     const auto given = config.sections.find(section);
     const SectionValues empty;

@@ -74,7 +74,7 @@ std::string WhyRun(const fs::path& folder, const PlannedStep& step,
                    const StepStamp& current, bool forced) {
   if (forced) return "forced";
   StepStamp stamp;
-  if (!ReadStamp(folder, step.name, &stamp)) return "never finished";
+  if (!ReadStamp(folder, step.name, &stamp)) return "no finished run before";
   std::error_code ec;
   for (const std::string& output : step.required_outputs)
     if (!fs::exists(folder / output, ec)) return output + " is missing";
@@ -395,8 +395,8 @@ RunSummary RunPipeline(const fs::path& folder, const PipelineConfig& config,
     entry->seconds = current.seconds;
     ++summary.ran;
     progress.Line(StrCat("run ", k + 1, "/", selected.size(), " ", step.name,
-                         ": done in ", FormatDuration(current.seconds), " (",
-                         why, ")"));
+                         ": done in ", FormatDuration(current.seconds),
+                         " (ran because: ", why, ")"));
     write_state();
   }
   state.state = "done";

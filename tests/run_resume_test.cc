@@ -59,6 +59,11 @@ class RunResume : public ::testing::Test {
         RunEnto3d({"synth", "--out", specimen.string(), "--views", "2x12",
                    "--width", "240", "--height", "180", "--slices", "2"});
     ASSERT_EQ(synth.exit_code, 0) << synth.err;
+    // No refine: at this size colmap verifies 1 of 84 pairs (measured; also
+    // at 480x360) and the step fails. Killing refine is safe for the same
+    // reason as the others: sparse/ is replaced as a whole, and colmap's
+    // features and matches are made afresh on every run (no
+    // --reuse-matches).
     std::ofstream(specimen / "rig.yaml", std::ios::app)
         << "\npipeline:\n  refine: {refiner: none}\n  mesh: {colour-views: 8}\n"
            "  eval_cloud: {no-parts: true}\n";
