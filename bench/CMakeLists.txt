@@ -24,3 +24,5 @@ target_compile_definitions(usfm_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATA
 add_executable(refine_temple_bench refine_temple_bench.cc)
 target_link_libraries(refine_temple_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3d_synth)
 target_compile_definitions(refine_temple_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")
+add_executable(dense_real_bench dense_real_bench.cc)
+target_link_libraries(dense_real_bench PRIVATE ento3d_daisy_mvs ento3d_colmap_bridge OpenMP::OpenMP_CXX)
