@@ -6,7 +6,7 @@
 // agreement, time (median of --runs), peak memory, and a picture of the
 // cloud from three sides.
 //   dense_real_bench DATASETS [--only temple|dtu] [--stride N] [--runs R]
-//       [--dtu-scale S] [--pictures DIR]
+//       [--dtu-scale S] [--min-texture STD] [--pictures DIR]
 // Masks for scoring: DTU's own. templeRing has none, and is matched without
 // (as scripts/demo does): its silhouette for scoring is the bright plaster
 // against the black cloth (grey > 40 after a 5x5 median, inside the box's
@@ -337,13 +337,15 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: dense_real_bench DATASETS [--only temple|dtu] "
-                 "[--stride N] [--runs R] [--dtu-scale S] [--pictures DIR]\n");
+                 "[--stride N] [--runs R] [--dtu-scale S] [--min-texture STD] "
+                 "[--pictures DIR]\n");
     return 2;
   }
   const fs::path datasets = argv[1];
   std::string only;
   int stride = 2, runs = 1;
   double dtu_scale = 0.5;
+  double min_texture = -1;  // < 0: the library's default
   fs::path pictures;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
@@ -354,6 +356,8 @@ int main(int argc, char** argv) {
       runs = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--dtu-scale") && i + 1 < argc)
       dtu_scale = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--min-texture") && i + 1 < argc)
+      min_texture = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--pictures") && i + 1 < argc)
       pictures = argv[++i];
   }
@@ -364,20 +368,22 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf(
-      "dense_real_bench: %u cores; stride %d; DTU scaled by %.2f\n"
+      "dense_real_bench: %u cores; stride %d; DTU scaled by %.2f; minimum "
+      "texture %s\n"
       "| set | views | size | points | in box | completeness in masks "
       "(pooled / median view) | agreement median (px) | within 1 px | "
       "within 2 px | time (s) | peak (GB) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n",
-      std::thread::hardware_concurrency(), stride, dtu_scale);
+      std::thread::hardware_concurrency(), stride, dtu_scale,
+      min_texture < 0 ? "default" : std::to_string(min_texture).c_str());
   std::vector<std::string> notes;
   try {
     for (const std::string& which :
          {std::string("temple"), std::string("dtu")}) {
       if (!only.empty() && only != which) continue;
-      const RealSet set = which == "temple"
-                              ? LoadTemple(datasets, stride)
-                              : LoadDtu(datasets, stride, dtu_scale);
+      RealSet set = which == "temple" ? LoadTemple(datasets, stride)
+                                      : LoadDtu(datasets, stride, dtu_scale);
+      if (min_texture >= 0) set.options.min_texture_std = min_texture;
       std::vector<double> seconds;
       DaisyMvsResult result;
       for (int r = 0; r < runs; ++r) {

@@ -167,6 +167,11 @@ void AddDensifyCommand(CLI::App& app) {
   DaisyMvsOptions& m = options->mvs;
   cmd->add_option("--stride", m.stride, "Match every N-th pixel in x and y")
       ->capture_default_str();
+  cmd->add_option("--min-texture", m.min_texture_std,
+                  "Leave unmatched the pixels whose grey levels vary by less "
+                  "than this standard deviation over the descriptor's window "
+                  "(0 = match all)")
+      ->capture_default_str();
   cmd->add_option("--neighbours", m.num_neighbours,
                   "Neighbour views per reference view")
       ->capture_default_str();

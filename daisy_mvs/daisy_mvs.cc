@@ -345,13 +345,16 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
     std::vector<int> keep = neighbours;
     keep.push_back(i);
     const DenseDaisy& ref_desc = cache.Get(i, keep);
+    const cv::Mat match_mask =
+        TexturedPixels(views[i].gray, resolved.daisy.radius,
+                       options.min_texture_std, masks[i]);
     std::vector<PairDepth> pairs;
     long view_pixels = 0;
     for (int j : neighbours) {
       const DenseDaisy& nbr_desc = cache.Get(j, keep);
       const auto t = std::chrono::steady_clock::now();
       PairMatchStats stats;
-      pairs.push_back(MatchPair(views[i], ref_desc, masks[i], views[j],
+      pairs.push_back(MatchPair(views[i], ref_desc, match_mask, views[j],
                                 nbr_desc, summary.sphere, carving, resolved,
                                 &stats));
       summary.seconds_matching += Seconds(t);

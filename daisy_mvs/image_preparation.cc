@@ -49,4 +49,19 @@ cv::Mat FillBackground(const cv::Mat& gray, const cv::Mat& mask) {
   return out;
 }
 
+cv::Mat TexturedPixels(const cv::Mat& gray, int radius, double min_std,
+                       const cv::Mat& mask) {
+  if (!(min_std > 0)) return mask;
+  cv::Mat value, mean, mean_sq;
+  gray.convertTo(value, CV_32F);
+  const cv::Size window(2 * radius + 1, 2 * radius + 1);
+  cv::blur(value, mean, window, cv::Point(-1, -1), cv::BORDER_REFLECT);
+  cv::blur(value.mul(value), mean_sq, window, cv::Point(-1, -1),
+           cv::BORDER_REFLECT);
+  // Variance below min_std^2 (the difference of two large means can dip
+  // just under zero, which also counts as flat).
+  const cv::Mat textured = mean_sq - mean.mul(mean) >= min_std * min_std;
+  return mask & textured;
+}
+
 }  // namespace ento3d

@@ -1,5 +1,6 @@
 // What is done to a view's image before its DAISY descriptors: shading
-// removal and background filling, both optional (DaisyMvsOptions).
+// removal and background filling, both optional (DaisyMvsOptions); and
+// which of its pixels have texture enough to be matched at all.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -17,5 +18,11 @@ cv::Mat RemoveShading(const cv::Mat& gray, double sigma);
 // matched as an edge it puts a leg's depth behind its surface. `gray`
 // itself when the mask is empty or has no specimen pixel.
 cv::Mat FillBackground(const cv::Mat& gray, const cv::Mat& mask);
+
+// `mask` (CV_8UC1) without the pixels of `gray` whose standard deviation
+// over the (2 radius + 1)^2 window around them is below `min_std` grey
+// levels. `mask` itself when min_std <= 0.
+cv::Mat TexturedPixels(const cv::Mat& gray, int radius, double min_std,
+                       const cv::Mat& mask);
 
 }  // namespace ento3d

@@ -50,5 +50,29 @@ TEST(ImagePreparation, RemoveShadingFlattensASmoothRamp) {
   EXPECT_EQ(RemoveShading(ramp, 0).data, ramp.data);  // off: the same image
 }
 
+TEST(ImagePreparation, TexturedPixelsDropsFlatNoiseAndKeepsEdgesAndThinLines) {
+  // A flat dark field with +-1 grey level of noise, a step edge and a
+  // one-pixel line: only the edge's and the line's neighbourhoods remain.
+  cv::Mat gray(40, 60, CV_8U, cv::Scalar(10));
+  for (int y = 0; y < gray.rows; ++y)
+    for (int x = 0; x < gray.cols; ++x) gray.at<uchar>(y, x) += (x + y) % 3 - 1;
+  gray.colRange(40, 60).setTo(200);
+  gray.row(20).colRange(0, 30).setTo(60);
+  const cv::Mat all(gray.size(), CV_8U, cv::Scalar(255));
+  const cv::Mat kept = TexturedPixels(gray, 2, 2.0, all);
+  EXPECT_EQ(kept.at<uchar>(5, 5), 0);      // flat noise
+  EXPECT_EQ(kept.at<uchar>(10, 39), 255);  // beside the edge
+  EXPECT_EQ(kept.at<uchar>(20, 10), 255);  // on the thin line
+  EXPECT_EQ(kept.at<uchar>(18, 10), 255);  // within the window of it
+  EXPECT_EQ(kept.at<uchar>(14, 10), 0);    // beyond the window
+  EXPECT_EQ(kept.at<uchar>(10, 55), 0);    // flat bright side
+  // The mask still bounds it, and 0 turns the test off.
+  cv::Mat half = all.clone();
+  half.colRange(0, 30).setTo(0);
+  EXPECT_EQ(TexturedPixels(gray, 2, 2.0, half).at<uchar>(20, 10), 0);
+  EXPECT_EQ(cv::countNonZero(TexturedPixels(gray, 2, 0.0, all)),
+            gray.rows * gray.cols);
+}
+
 }  // namespace
 }  // namespace ento3d

@@ -29,16 +29,16 @@ std::string DaisyMvsOptions::MatchingFingerprint() const {
       << daisy.min_histogram_norm << " auto " << auto_daisy_radius
       << " shading " << shading_removal_sigma << " neighbours "
       << num_neighbours << " " << min_triangulation_angle_deg << " "
-      << max_triangulation_angle_deg << " stride " << stride << " samples "
-      << sample_step_px << " " << max_samples << " " << refinement_steps
-      << " score " << score_sigma << " " << ratio_threshold << " "
-      << second_best_exclusion << " consistency " << consistency_ground_px
-      << " " << min_consistent_pairs << " dilation " << mask_dilation_px
-      << " hmask " << mask_descriptor_histograms << " fill " << fill_background
-      << " ncc " << ncc_window_radius << " " << ncc_silhouette_margin_px << " "
-      << ncc_search_ground_px << " " << ncc_step_ground_px << " carve "
-      << search_carving_views << " " << search_carving_misses << " thin "
-      << thin_part_max_half_width;
+      << max_triangulation_angle_deg << " stride " << stride << " texture "
+      << min_texture_std << " samples " << sample_step_px << " " << max_samples
+      << " " << refinement_steps << " score " << score_sigma << " "
+      << ratio_threshold << " " << second_best_exclusion << " consistency "
+      << consistency_ground_px << " " << min_consistent_pairs << " dilation "
+      << mask_dilation_px << " hmask " << mask_descriptor_histograms << " fill "
+      << fill_background << " ncc " << ncc_window_radius << " "
+      << ncc_silhouette_margin_px << " " << ncc_search_ground_px << " "
+      << ncc_step_ground_px << " carve " << search_carving_views << " "
+      << search_carving_misses << " thin " << thin_part_max_half_width;
   return out.str();
 }
 
@@ -51,6 +51,9 @@ bool DaisyMvsOptions::Check(std::string* error) const {
   if (!(shading_removal_sigma >= 0))
     return fail(StrCat("shading_removal_sigma = ", shading_removal_sigma,
                        ". Violated constraint: shading_removal_sigma >= 0"));
+  if (!(min_texture_std >= 0))
+    return fail(StrCat("min_texture_std = ", min_texture_std,
+                       ". Violated constraint: min_texture_std >= 0"));
   if (num_neighbours < 1)
     return fail(StrCat("num_neighbours = ", num_neighbours,
                        ". Violated constraint: num_neighbours >= 1"));

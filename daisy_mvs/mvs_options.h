@@ -46,6 +46,19 @@ struct DaisyMvsOptions {
 
   // Reference pixels are matched every `stride` pixels in x and y.
   int stride = 1;
+  // Reference pixels whose grey levels vary by less than this standard
+  // deviation over the descriptor's support (a (2R+1)^2 window of the
+  // image as given, before background filling) are not matched (0 = all
+  // are). There is nothing to match in them but noise, which DAISY's
+  // normalisation makes look like texture. templeRing, matched without
+  // masks (dense_real_bench, stride 4): the share of points inside the
+  // temple's box rose from 0.899 (0) to 0.924 (1), 0.947 (2), 0.969 (3)
+  // and 0.986 (5), time fell from 88 s to 49 s (1), and completeness in
+  // the temple's silhouettes held at 0.601 up to 3 (0.581 at 5). On the
+  // synthetic specimen at 1600x1200 (daisy_mvs_bench, stride 2) 1 changed
+  // nothing (F at 2 ground px 0.861), while 3 lowered completeness at 2
+  // ground px from 0.909 to 0.892 (wings 0.855 to 0.814: smooth membrane).
+  double min_texture_std = 1.0;
   // Depth samples along the epipolar line are this many pixels apart in the
   // neighbour view (about one pixel, as the paper).
   double sample_step_px = 1.0;
