@@ -37,3 +37,7 @@ ento3d_add_cli_test(acquire_simulated SOURCES acquire_simulated_test.cc
 # A collection through a real single-node Slurm (scripts/test starts one).
 ento3d_add_cli_test(batch_slurm SOURCES batch_slurm_test.cc
                     LABELS "pipeline;slurm")
+# `ento3d run` killed during refine resumes to the same refined poses (a
+# scene colmap can match; run_resume's is too small for it).
+ento3d_add_cli_test(run_resume_refine SOURCES run_resume_refine_test.cc
+                    LIBS ento3d_colmap_bridge LABELS pipeline)
