@@ -359,6 +359,34 @@ bool KeepNominalRigUnlessSignificant(const RigConfig& nominal,
   return true;
 }
 
+std::vector<RigBundleAdjustmentSummary::Parameter>
+RigBundleAdjustmentSummary::EstimatedParameters() const {
+  std::vector<Parameter> parameters;
+  const auto initial = PackRigGeometry(initial_geometry),
+             estimate = PackRigGeometry(estimated_geometry),
+             kept = PackRigGeometry(geometry);
+  for (int i = 0; i < kNumRigGeometryParams; ++i) {
+    if (!geometry_refined[i]) continue;
+    parameters.push_back({RigGeometryParamName(i), initial[i], estimate[i],
+                          geometry_stddev[i], geometry_change_sigmas[i],
+                          kept[i]});
+  }
+  auto at = [](const std::vector<double>& v, size_t i, double otherwise) {
+    return i < v.size() ? v[i] : otherwise;
+  };
+  for (size_t i = 0;
+       i < estimated_camera_params.size() && i < initial_camera_params.size();
+       ++i) {
+    if (estimated_camera_params[i] == initial_camera_params[i]) continue;
+    parameters.push_back({"camera param " + std::to_string(i),
+                          initial_camera_params[i], estimated_camera_params[i],
+                          at(camera_stddev, i, 0),
+                          at(camera_change_sigmas, i, 0),
+                          at(camera_params, i, estimated_camera_params[i])});
+  }
+  return parameters;
+}
+
 std::string RigBundleAdjustmentSummary::FullReport() const {
   std::ostringstream out;
   out.precision(6);
@@ -370,27 +398,11 @@ std::string RigBundleAdjustmentSummary::FullReport() const {
       << " -> " << report.after.p90_px << "\n"
       << "  " << report.termination << "\n";
   // One parameter: start -> estimate +- sigma (change from nominal).
-  auto line = [&](const std::string& name, double start, double estimate,
-                  double sigma, double change) {
-    out << "  " << name << ": " << start << " -> " << estimate;
-    if (covariance_ok) out << " +- " << sigma << " (" << change << " sigma)";
+  for (const Parameter& p : EstimatedParameters()) {
+    out << "  " << p.name << ": " << p.nominal << " -> " << p.estimate;
+    if (covariance_ok)
+      out << " +- " << p.stddev << " (" << p.change_sigmas << " sigma)";
     out << "\n";
-  };
-  const auto initial = PackRigGeometry(initial_geometry),
-             estimate = PackRigGeometry(estimated_geometry);
-  for (int i = 0; i < kNumRigGeometryParams; ++i) {
-    if (!geometry_refined[i]) continue;
-    line(RigGeometryParamName(i), initial[i], estimate[i], geometry_stddev[i],
-         geometry_change_sigmas[i]);
-  }
-  for (size_t i = 0;
-       i < estimated_camera_params.size() && i < initial_camera_params.size();
-       ++i) {
-    if (estimated_camera_params[i] == initial_camera_params[i]) continue;
-    line("camera param " + std::to_string(i), initial_camera_params[i],
-         estimated_camera_params[i],
-         i < camera_stddev.size() ? camera_stddev[i] : 0,
-         i < camera_change_sigmas.size() ? camera_change_sigmas[i] : 0);
   }
   if (covariance_ok) {
     out << "  largest change from the nominal rig: " << largest_change_sigmas
@@ -424,35 +436,15 @@ std::string RigBundleAdjustmentSummary::ToJson() const {
   j["largest_change_sigmas"] = largest_change_sigmas;
   j["kept_nominal"] = kept_nominal;
   nlohmann::ordered_json params = nlohmann::ordered_json::array();
-  auto add = [&](const std::string& name, double nominal, double estimate,
-                 double sigma, double change, double kept) {
-    nlohmann::ordered_json p{
-        {"name", name}, {"nominal", nominal}, {"estimate", estimate}};
+  for (const Parameter& p : EstimatedParameters()) {
+    nlohmann::ordered_json entry{
+        {"name", p.name}, {"nominal", p.nominal}, {"estimate", p.estimate}};
     if (covariance_ok) {
-      p["stddev"] = sigma;
-      p["change_sigmas"] = change;
+      entry["stddev"] = p.stddev;
+      entry["change_sigmas"] = p.change_sigmas;
     }
-    p["kept"] = kept;
-    params.push_back(std::move(p));
-  };
-  const auto initial = PackRigGeometry(initial_geometry),
-             estimate = PackRigGeometry(estimated_geometry),
-             final = PackRigGeometry(geometry);
-  for (int i = 0; i < kNumRigGeometryParams; ++i) {
-    if (!geometry_refined[i]) continue;
-    add(RigGeometryParamName(i), initial[i], estimate[i], geometry_stddev[i],
-        geometry_change_sigmas[i], final[i]);
-  }
-  for (size_t i = 0;
-       i < estimated_camera_params.size() && i < initial_camera_params.size() &&
-       i < camera_params.size();
-       ++i) {
-    if (estimated_camera_params[i] == initial_camera_params[i]) continue;
-    add("camera param " + std::to_string(i), initial_camera_params[i],
-        estimated_camera_params[i],
-        i < camera_stddev.size() ? camera_stddev[i] : 0,
-        i < camera_change_sigmas.size() ? camera_change_sigmas[i] : 0,
-        camera_params[i]);
+    entry["kept"] = p.kept;
+    params.push_back(std::move(entry));
   }
   j["parameters"] = std::move(params);
   j["flagged_views"] = report.flagged_views;

@@ -101,6 +101,16 @@ struct RigBundleAdjustmentSummary {
   RigGeometry estimated_geometry;
   std::vector<double> estimated_camera_params;
 
+  // One estimated parameter as the reports list it.
+  struct Parameter {
+    std::string name;
+    double nominal = 0;  // initial value (the nominal rig's, in refine)
+    double estimate = 0, stddev = 0, change_sigmas = 0;
+    double kept = 0;  // the value handed on
+  };
+  // The estimated rig parameters, then the camera parameters that moved.
+  std::vector<Parameter> EstimatedParameters() const;
+
   // A readable report: residuals, parameters with standard deviations.
   std::string FullReport() const;
   // The same as JSON: residuals, and per estimated parameter its nominal
