@@ -381,19 +381,14 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       const auto t_ncc = std::chrono::steady_clock::now();
       std::vector<const MvsView*> neighbour_views;
       for (int j : neighbours) neighbour_views.push_back(&views[j]);
-      const cv::Mat matched = vd.depth.clone();
-      const PhotometricRefinementStats ncc =
-          RefineDepthsPhotometrically(views[i], neighbour_views, options, &vd);
+      const double thin_px =
+          options.thin_part_max_half_width * resolved.daisy.radius;
+      const cv::Mat thin = ThinPartSamples(views[i], thin_px, vd);
+      const PhotometricRefinementStats ncc = RefineDepthsPhotometrically(
+          views[i], neighbour_views, options, thin, &vd);
       summary.photometrically_refined += ncc.refined;
-      // NCC-refined depths stay: moving them too measured worse (median
-      // accuracy 0.644 against 0.642 gpx at 1600 px).
-      const cv::Mat refined = vd.depth != matched;
       summary.thin_part_depths +=
-          MoveThinPartDepthsToTheSurface(
-              views[i],
-              options.thin_part_max_half_width * resolved.daisy.radius, refined,
-              &vd)
-              .corrected;
+          MoveThinPartDepthsToTheSurface(views[i], thin_px, &vd).corrected;
       summary.seconds_refinement += Seconds(t_ncc);
     }
     if (run.store != nullptr) run.store->Save(views[i].name, key, vd);

@@ -288,12 +288,24 @@ TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
     const cv::Mat before = vd.depth.clone();
     DaisyMvsOptions off;
     off.ncc_window_radius = 0;
-    EXPECT_EQ(RefineDepthsPhotometrically(ref, neighbours, off, &vd).refined,
+    EXPECT_EQ(RefineDepthsPhotometrically(ref, neighbours, off, cv::Mat(), &vd)
+                  .refined,
               0);
     EXPECT_EQ(cv::norm(vd.depth, before, cv::NORM_INF), 0.0);
+    // Depths marked to skip (here the left half) stay as matched.
+    cv::Mat skip = cv::Mat::zeros(vd.depth.size(), CV_8U);
+    skip.colRange(0, skip.cols / 2).setTo(255);
+    ViewDepth half = vd;
+    half.depth = vd.depth.clone();
+    const PhotometricRefinementStats half_stats = RefineDepthsPhotometrically(
+        ref, neighbours, DaisyMvsOptions(), skip, &half);
+    EXPECT_GT(half_stats.skipped, 0);
+    EXPECT_GT(half_stats.refined, 0);
+    EXPECT_EQ(cv::norm(half.depth, before, cv::NORM_INF, skip), 0.0);
 
-    const PhotometricRefinementStats stats =
-        RefineDepthsPhotometrically(ref, neighbours, DaisyMvsOptions(), &vd);
+    const PhotometricRefinementStats stats = RefineDepthsPhotometrically(
+        ref, neighbours, DaisyMvsOptions(), cv::Mat(), &vd);
+    EXPECT_EQ(stats.skipped, 0);
     // Most move; near the silhouette the minimum may lie at the bound.
     EXPECT_GT(stats.refined, 0.6 * stats.depths);
     std::vector<double> signed_error, error;  // of the depths that moved

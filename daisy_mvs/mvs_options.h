@@ -78,18 +78,27 @@ struct DaisyMvsOptions {
   // at ncc_step_ground_px steps (r = ncc_window_radius; 0 = off).
   // Window pixels within ncc_silhouette_margin_px of a mask's edge are left
   // out (mixed with the background, and moving with the part's axis).
+  // Windows whose grey levels vary by less than ncc_min_texture_std
+  // (standard deviation over the window's specimen pixels) are too flat for
+  // their correlation to mean anything: kept as matched. The synthetic
+  // specimen's smooth texture at 1600 px (daisy_mvs_bench, stride 4): 2
+  // left 41 % of the depths unrefined, 1 leaves 26 % and brings the body's
+  // median accuracy from 0.700 to 0.670 ground px (wings 0.418 to 0.427).
   int ncc_window_radius = 2;
   int ncc_silhouette_margin_px = 2;
   double ncc_search_ground_px = 6.0;
   double ncc_step_ground_px = 0.25;
+  double ncc_min_texture_std = 1.0;
 
-  // Depths the photometric refinement left unchanged, on parts at most this
-  // many DAISY radii wide on either side of their centre line in the mask
-  // (legs, antennae), move from the part's axis, where silhouette matching
-  // puts them, to its surface modelled as a round tube (thin_part_depth.h;
-  // 0 = off). At 1600 px (daisy_mvs_bench, stride 2) the legs' per-view
-  // depth bias went from +1.79 to +0.06 ground px and their median accuracy
-  // from 1.11 to 0.92 (0.8 radii: +0.89 and 1.00; 1.6: the same as 1.2).
+  // Depths on parts at most this many DAISY radii wide on either side of
+  // their centre line in the mask (legs, antennae) are not refined
+  // photometrically but move from the part's axis, where silhouette
+  // matching puts them, to its surface modelled as a round tube
+  // (thin_part_depth.h; 0 = off). At 1600 px (daisy_mvs_bench, stride 2)
+  // moving the depths the NCC refinement had left took the legs' per-view
+  // depth bias from +1.79 to +0.06 ground px and their median accuracy from
+  // 1.11 to 0.92 (0.8 radii: +0.89 and 1.00; 1.6: the same as 1.2); not
+  // refining them first took it from 1.07 to 0.73 (stride 4).
   double thin_part_max_half_width = 1.2;
 
   // Compare only the descriptor histograms whose grid point lies inside the

@@ -95,7 +95,8 @@ struct NeighbourRays {
 
 PhotometricRefinementStats RefineDepthsPhotometrically(
     const MvsView& ref, const std::vector<const MvsView*>& neighbours,
-    const DaisyMvsOptions& options, ViewDepth* view_depth) {
+    const DaisyMvsOptions& options, const cv::Mat& skip,
+    ViewDepth* view_depth) {
   PhotometricRefinementStats stats;
   const int radius = options.ncc_window_radius;
   if (radius <= 0 || neighbours.empty() || view_depth->depth.empty())
@@ -110,10 +111,8 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
   const Eigen::Quaterniond world_from_ref =
       ref.cam_from_world.rotation.conjugate();
   const Eigen::Vector3d ref_centre = ref.Centre();
-  // Below this standard deviation (grey levels) a window has too little
-  // texture for its correlation to mean anything.
-  constexpr double kMinStdDev = 2.0;
-  const double min_ss_per_px = kMinStdDev * kMinStdDev;
+  const double min_ss_per_px =
+      options.ncc_min_texture_std * options.ncc_min_texture_std;
   // Fewest window pixels, on the specimen in both views, to correlate.
   const int min_count = std::max(6, (window * 9) / 25);
   // Pixels at the silhouette mix specimen and background, and a silhouette
@@ -131,9 +130,10 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
   const cv::Mat ref_core = core_of(ref.mask);
   std::vector<cv::Mat> nbr_core;
   for (const MvsView* v : neighbours) nbr_core.push_back(core_of(v->mask));
-  long tried = 0, refined = 0, untextured = 0, unsupported = 0, at_bound = 0;
+  long tried = 0, refined = 0, skipped = 0, untextured = 0, unsupported = 0,
+       at_bound = 0;
 
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : tried, refined, untextured, unsupported, at_bound)
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : tried, refined, skipped, untextured, unsupported, at_bound)
   for (int r = 0; r < depth.rows; ++r) {
     std::vector<float> a(window), b(window);
     std::vector<uint8_t> in_ref(window), use(window);
@@ -161,6 +161,10 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
           y + radius >= ref.gray.rows)
         continue;
       ++tried;
+      if (!skip.empty() && skip.at<uint8_t>(r, c)) {
+        ++skipped;
+        continue;
+      }
       // Only the specimen's pixels of the window: a window across the
       // silhouette would match the background behind a thin part.
       double sum = 0, sum_sq = 0;
@@ -235,6 +239,7 @@ PhotometricRefinementStats RefineDepthsPhotometrically(
   }
   stats.depths = tried;
   stats.refined = refined;
+  stats.skipped = skipped;
   stats.untextured = untextured;
   stats.unsupported = unsupported;
   stats.at_bound = at_bound;

@@ -18,6 +18,7 @@ namespace ento3d {
 struct PhotometricRefinementStats {
   long depths = 0;       // depths tried
   long refined = 0;      // moved to an interior cost minimum
+  long skipped = 0;      // marked in `skip`: kept as matched
   long untextured = 0;   // window too flat to correlate: kept as matched
   long unsupported = 0;  // fewer than two neighbours saw the window: kept
   long at_bound = 0;     // the minimum lay at the search bound: kept
@@ -28,9 +29,11 @@ struct PhotometricRefinementStats {
 // mean (1 - NCC) between the reference's window (fronto-parallel, radius
 // options.ncc_window_radius at full resolution) and its projections into
 // `neighbours`, with a parabola through the minimum. Depths whose minimum is
-// not interior are kept unchanged. Does nothing when the radius is 0.
+// not interior are kept unchanged, and so are those where `skip` (CV_8U,
+// the depth map's size; may be empty) is non-zero. Does nothing when the
+// radius is 0.
 PhotometricRefinementStats RefineDepthsPhotometrically(
     const MvsView& ref, const std::vector<const MvsView*>& neighbours,
-    const DaisyMvsOptions& options, ViewDepth* view_depth);
+    const DaisyMvsOptions& options, const cv::Mat& skip, ViewDepth* view_depth);
 
 }  // namespace ento3d

@@ -7,14 +7,16 @@
 
 namespace ento3d {
 
-ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
-                                             double max_half_width_px,
-                                             const cv::Mat& keep,
-                                             ViewDepth* view_depth) {
-  ThinPartStats stats;
-  cv::Mat& depth = view_depth->depth;
+namespace {
+
+// For each sample of `view_depth`, how many pixel footprints the tube's
+// surface lies in front of its axis; -1 where the sample has no depth or is
+// not on a thin part. Empty when nothing can be thin.
+cv::Mat TubeOffsetsPx(const MvsView& view, double max_half_width_px,
+                      const ViewDepth& view_depth) {
+  const cv::Mat& depth = view_depth.depth;
   if (max_half_width_px <= 0 || view.mask.empty() || depth.empty())
-    return stats;
+    return cv::Mat();
   // Distance of each specimen pixel's centre to the nearest background
   // pixel's centre: its distance to the silhouette plus half a pixel.
   cv::Mat edge_distance;
@@ -29,14 +31,12 @@ ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
   cv::dilate(edge_distance, centre_distance,
              cv::getStructuringElement(cv::MORPH_ELLIPSE,
                                        cv::Size(2 * reach + 1, 2 * reach + 1)));
-  const int stride = view_depth->stride;
-  const double inv_focal = 1.0 / view.camera.MeanFocalLength();
-  long corrected = 0;
-#pragma omp parallel for schedule(static) reduction(+ : corrected)
+  const int stride = view_depth.stride;
+  cv::Mat offsets(depth.size(), CV_32F, cv::Scalar(-1.0f));
+#pragma omp parallel for schedule(static)
   for (int r = 0; r < depth.rows; ++r) {
     for (int c = 0; c < depth.cols; ++c) {
-      float& d = depth.at<float>(r, c);
-      if (d <= 0 || (!keep.empty() && keep.at<uint8_t>(r, c))) continue;
+      if (depth.at<float>(r, c) <= 0) continue;
       const int x = c * stride, y = r * stride;
       if (x >= edge_distance.cols || y >= edge_distance.rows ||
           edge_distance.at<float>(y, x) <= 0)  // outside the mask: as matched
@@ -45,13 +45,39 @@ ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
       if (half_width > max_half_width_px || half_width <= 0) continue;
       const double from_centre =
           std::max(0.0, half_width - (edge_distance.at<float>(y, x) - 0.5));
-      const double in_front_px = std::sqrt(
-          std::max(0.0, half_width * half_width - from_centre * from_centre));
-      d = static_cast<float>(d * (1.0 - in_front_px * inv_focal));
-      ++corrected;
+      offsets.at<float>(r, c) = static_cast<float>(std::sqrt(
+          std::max(0.0, half_width * half_width - from_centre * from_centre)));
     }
   }
-  stats.corrected = corrected;
+  return offsets;
+}
+
+}  // namespace
+
+cv::Mat ThinPartSamples(const MvsView& view, double max_half_width_px,
+                        const ViewDepth& view_depth) {
+  const cv::Mat offsets = TubeOffsetsPx(view, max_half_width_px, view_depth);
+  if (offsets.empty()) return cv::Mat();
+  return offsets >= 0.0f;
+}
+
+ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
+                                             double max_half_width_px,
+                                             ViewDepth* view_depth) {
+  ThinPartStats stats;
+  const cv::Mat offsets = TubeOffsetsPx(view, max_half_width_px, *view_depth);
+  if (offsets.empty()) return stats;
+  cv::Mat& depth = view_depth->depth;
+  const double inv_focal = 1.0 / view.camera.MeanFocalLength();
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = 0; c < depth.cols; ++c) {
+      const float in_front_px = offsets.at<float>(r, c);
+      if (in_front_px < 0) continue;
+      float& d = depth.at<float>(r, c);
+      d = static_cast<float>(d * (1.0 - in_front_px * inv_focal));
+      ++stats.corrected;
+    }
+  }
   return stats;
 }
 
