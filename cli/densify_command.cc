@@ -172,6 +172,10 @@ void AddDensifyCommand(CLI::App& app) {
                   "than this standard deviation over the descriptor's window "
                   "(0 = match all)")
       ->capture_default_str();
+  cmd->add_option("--ncc-min-texture", m.ncc_min_texture_std,
+                  "Keep DAISY's depth where the NCC window's grey levels vary "
+                  "by less than this standard deviation (too flat to refine)")
+      ->capture_default_str();
   cmd->add_option("--neighbours", m.num_neighbours,
                   "Neighbour views per reference view")
       ->capture_default_str();
