@@ -264,6 +264,10 @@ void PrintTable(const std::string& input, const std::vector<Result>& results,
     for (const Result& r : results)
       std::printf(" %17.3f", r.scores.parts[label].area_ratio);
     std::printf("  %s\n", "1 (> 1: inflated)");
+    std::printf("%-30s", (name + " inside out %").c_str());
+    for (const Result& r : results)
+      std::printf(" %17.1f", 100 * r.scores.parts[label].inside_out);
+    std::printf("  %s\n", label == 4 ? "50 when two-sided" : "0");
   }
   row("area error %", "within 2", [&](const Result& r) {
     return fmt("%+.2f", 100 * (r.scores.area_mm2 / truth.area_mm2 - 1));

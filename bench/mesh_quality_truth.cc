@@ -216,7 +216,7 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
   ClosestDistances(truth_bvh, mine.points, &to_truth, &nearest);
 
   double sum = 0.0, max_completeness = 0.0;
-  std::array<size_t, kNumParts> hit{}, total{};
+  std::array<size_t, kNumParts> hit{}, total{}, inverted{};
   for (size_t i = 0; i < to_mesh.size(); ++i) {
     sum += to_mesh[i];
     max_completeness = std::max<double>(max_completeness, to_mesh[i]);
@@ -241,9 +241,13 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
     const int label =
         std::clamp(truth.mesh.face_labels[nearest[i]], 0, kNumParts - 1);
     ++total[label];
-    if (to_truth[i] <= tau_mm) ++hit[label];
-    cos_sum += std::abs(FaceNormal(mesh, mine.faces[i])
-                            .dot(FaceNormal(truth.mesh, nearest[i])));
+    const double cos =
+        FaceNormal(mesh, mine.faces[i]).dot(FaceNormal(truth.mesh, nearest[i]));
+    if (to_truth[i] <= tau_mm) {
+      ++hit[label];
+      if (cos < 0.0) ++inverted[label];
+    }
+    cos_sum += std::abs(cos);
   }
   const size_t m = to_truth.size();
   s.accuracy_mean_mm = m ? sum / m : 0.0;
@@ -258,6 +262,7 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
     PartScores& part = s.parts[label];
     part.mesh_samples = total[label];
     part.precision = total[label] ? double(hit[label]) / total[label] : 0.0;
+    part.inside_out = hit[label] ? double(inverted[label]) / hit[label] : 0.0;
     const double area = double(total[label]) / mine.samples_per_mm2;
     part.area_ratio = truth.part_area_mm2[label] > 0
                           ? area / truth.part_area_mm2[label]

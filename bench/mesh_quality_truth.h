@@ -64,6 +64,10 @@ struct PartScores {
   double completeness = 0.0;  // true exterior samples within tau of the mesh
   double precision = 0.0;     // mesh samples within tau of the truth
   double area_ratio = 0.0;    // mesh area nearest this part / true area
+  // Of the mesh samples within tau, the share whose face normal points
+  // against the nearest true face's (the part is inside out there). Wings
+  // made two-sided count half their faces either way.
+  double inside_out = 0.0;
   size_t truth_samples = 0;
   size_t mesh_samples = 0;
 };
