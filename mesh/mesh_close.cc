@@ -83,9 +83,10 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
     size_t behind = 0;
     for (Vertex v : vertices) behind += seen_from_behind.count(sm.point(v));
     const double fraction = double(behind) / vertices.size();
-    if (fraction < kMinBehindFraction || fraction > 1.0 - kMinBehindFraction)
-      continue;
-    for (Face f : region) membrane[f.idx()] = 1;
+    if (fraction < kMinBehindFraction) continue;
+    // Seen almost only from behind: a fold turned the part inside out.
+    const char kind = fraction > 1.0 - kMinBehindFraction ? 2 : 1;
+    for (Face f : region) membrane[f.idx()] = kind;
   }
   return membrane;
 }
@@ -96,7 +97,7 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
 // it; the soup conversion splits it and the split is stitched back.
 SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
   auto in = [&](Face f) {
-    return f != SurfaceMesh::null_face() && membrane[f.idx()];
+    return f != SurfaceMesh::null_face() && membrane[f.idx()] == 1;
   };
   std::vector<Point3> points;
   std::vector<int> top(sm.num_vertices(), -1), bottom(sm.num_vertices(), -1);
@@ -115,7 +116,7 @@ SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
     if (border) bottom[v.idx()] = static_cast<int>(index(v, top));
   }
   for (Face f : sm.faces()) {
-    if (!membrane[f.idx()]) continue;
+    if (membrane[f.idx()] != 1) continue;
     std::array<Vertex, 3> v;
     int k = 0;
     for (Vertex u : CGAL::vertices_around_face(sm.halfedge(f), sm)) v[k++] = u;
@@ -136,6 +137,31 @@ SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
   return sheet;
 }
 
+// The fold faces, reversed, with vertices of their own: cut off from the
+// surface they were folded into, so both openings can be filled.
+SurfaceMesh Reversed(const SurfaceMesh& sm, const std::vector<char>& kind) {
+  std::vector<Point3> points;
+  std::vector<int> map(sm.num_vertices(), -1);
+  std::vector<std::array<size_t, 3>> polygons;
+  for (Face f : sm.faces()) {
+    if (kind[f.idx()] != 2) continue;
+    std::array<size_t, 3> p;
+    int k = 0;
+    for (Vertex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      if (map[v.idx()] < 0) {
+        map[v.idx()] = static_cast<int>(points.size());
+        points.push_back(sm.point(v));
+      }
+      p[k++] = size_t(map[v.idx()]);
+    }
+    polygons.push_back({p[0], p[2], p[1]});
+  }
+  PMP::orient_polygon_soup(points, polygons);
+  SurfaceMesh out;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, out);
+  return out;
+}
+
 void FillHoles(double max_hole_mm, SurfaceMesh* sm, CloseStats* stats) {
   FillBoundaryCycles(
       [max_hole_mm](const SurfaceMesh& mesh, Halfedge h) {
@@ -153,19 +179,25 @@ void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
   if (CGAL::is_closed(*sm) || sm->is_empty()) return;
   const std::vector<char> membrane =
       Membranes(*sm, OutsideBehind(*sm), seen_from_behind);
-  SurfaceMesh sheet;
+  SurfaceMesh sheet, folds;
   std::vector<Face> doomed;
   for (Face f : sm->faces()) {
     if (!membrane[f.idx()]) continue;
     doomed.push_back(f);
-    stats->membrane_area_mm2 += PMP::face_area(f, *sm);
+    if (membrane[f.idx()] == 1) {
+      ++stats->membrane_faces;
+      stats->membrane_area_mm2 += PMP::face_area(f, *sm);
+    } else {
+      ++stats->fold_faces;
+    }
   }
-  stats->membrane_faces = doomed.size();
   if (!doomed.empty()) {
-    sheet = TwoSided(*sm, membrane);
+    if (stats->membrane_faces > 0) sheet = TwoSided(*sm, membrane);
+    if (stats->fold_faces > 0) folds = Reversed(*sm, membrane);
     for (Face f : doomed) CGAL::Euler::remove_face(sm->halfedge(f), *sm);
     PMP::duplicate_non_manifold_vertices(*sm);
     sm->collect_garbage();
+    if (!folds.is_empty()) CGAL::copy_face_graph(folds, *sm);
   }
   FillHoles(max_hole_mm, sm, stats);
   if (CGAL::is_closed(*sm) && !sm->is_empty() && !PMP::is_outward_oriented(*sm))

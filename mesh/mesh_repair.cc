@@ -257,10 +257,10 @@ std::string MeshRepairSummary::Report() const {
       " left open; self-intersections ", self_intersections_found, " found, ",
       self_intersections_left, " left; ",
       membrane_faces + closing_holes_filled + closing_holes_left > 0
-          ? StrCat("closing: ", membrane_faces, " membrane faces (",
-                   membrane_area_mm2, " mm^2) made two-sided, ",
-                   closing_holes_filled, " holes filled, ", closing_holes_left,
-                   " left open; ")
+          ? StrCat("closing: ", fold_faces, " inside-out faces turned, ",
+                   membrane_faces, " membrane faces (", membrane_area_mm2,
+                   " mm^2) made two-sided, ", closing_holes_filled,
+                   " holes filled, ", closing_holes_left, " left open; ")
           : std::string(),
       closed ? "closed" : "open", ", ", manifold ? "manifold" : "NOT manifold",
       " (", FormatDuration(seconds), ")");
@@ -318,6 +318,7 @@ TriangleMesh RepairMesh(const TriangleMesh& mesh,
                            options.close_max_hole_fraction * diagonal, &sm,
                            &close);
     s.membrane_faces = close.membrane_faces;
+    s.fold_faces = close.fold_faces;
     s.membrane_area_mm2 = close.membrane_area_mm2;
     s.closing_holes_filled = close.holes_filled;
     s.closing_holes_left = close.holes_left;

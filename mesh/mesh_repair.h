@@ -24,8 +24,10 @@ struct MeshRepairOptions {
   // the bounding-box diagonal long; 0 closes nothing. Membranes are found by
   // the input's vertex normals (the cloud's, facing the views that saw each
   // point: densify's): between a quarter and three quarters of a sheet's
-  // vertices must be seen from behind. Without normals only holes are
-  // filled. On the 1600 px synthetic specimen (bench/mesh_quality_bench
+  // vertices must be seen from behind; regions seen from behind at more
+  // than three quarters are folds turned inside out, and are turned
+  // around. Without normals only holes are filled. On the 1600 px synthetic
+  // specimen (bench/mesh_quality_bench
   // --close-fraction): from true depth the mesh comes out closed with area
   // -0.9 % and volume -0.95 % of the truth (open, area -16 %, without); from
   // the DAISY cloud area +2.8 % (-11.8 % without), still open (noise islands).
@@ -44,6 +46,7 @@ struct MeshRepairSummary {
   size_t self_intersections_found = 0;
   size_t self_intersections_left = 0;
   size_t membrane_faces = 0;       // made two-sided by the closing
+  size_t fold_faces = 0;           // inside-out regions turned around
   double membrane_area_mm2 = 0.0;  // one side
   size_t closing_holes_filled = 0;
   size_t closing_holes_left = 0;

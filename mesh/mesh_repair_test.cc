@@ -222,6 +222,64 @@ TEST(MeshRepair, MembraneSeenFromBothSidesIsClosedWithoutVolume) {
   EXPECT_FALSE(MeasureMesh(cap).has_volume);
 }
 
+// A flat annulus (radii 1 to 4 at z = 0, seen from above) from whose inner
+// rim a tube (radius 1) hangs down to z = -3, seen from outside: a leg
+// under a plate. Oriented consistently with the annulus' top, the tube's
+// faces point at its axis, as advancing front leaves a leg folded at its
+// root. 96 segments: the openings exceed max_hole_edges. The closing turns
+// the tube outward and leaves the plate as it is (without it the rays turn
+// the whole piece over, plate included).
+TEST(MeshRepair, FoldedTubeIsTurnedOutward) {
+  constexpr int kSegments = 96, kTubeRings = 24, kPlateRings = 12;
+  TriangleMesh mesh;
+  // Ring 0 is the tube's open end, ring kTubeRings the rim, then the plate.
+  for (int ring = 0; ring <= kTubeRings + kPlateRings; ++ring) {
+    const bool tube = ring < kTubeRings;
+    const double z = tube ? -3.0 * (kTubeRings - ring) / kTubeRings : 0.0;
+    const double r = tube ? 1.0 : 1.0 + 3.0 * (ring - kTubeRings) / kPlateRings;
+    for (int s = 0; s < kSegments; ++s) {
+      const double a = 2.0 * M_PI * s / kSegments;
+      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
+      mesh.normals.push_back(tube ? Eigen::Vector3f(std::cos(a), std::sin(a), 0)
+                                  : Eigen::Vector3f(0, 0, 1));
+    }
+  }
+  for (int ring = 0; ring < kTubeRings + kPlateRings; ++ring) {
+    for (int s = 0; s < kSegments; ++s) {
+      const int a = ring * kSegments + s;
+      const int b = ring * kSegments + (s + 1) % kSegments;
+      mesh.faces.emplace_back(a, a + kSegments, b);  // the plate's up
+      mesh.faces.emplace_back(b, a + kSegments, b + kSegments);
+    }
+  }
+  struct Sides {
+    double plate_up = 0, tube_out = 0;
+  };
+  auto sides = [](const TriangleMesh& m) {
+    Sides out;
+    for (const Eigen::Vector3i& f : m.faces) {
+      const Eigen::Vector3f& a = m.vertices[f[0]];
+      const Eigen::Vector3f n =
+          (m.vertices[f[1]] - a).cross(m.vertices[f[2]] - a);
+      const Eigen::Vector3f c =
+          (a + m.vertices[f[1]] + m.vertices[f[2]]) / 3.0f;
+      const double radius = std::hypot(c.x(), c.y());
+      if (c.z() > -1e-4 && radius > 1.1) out.plate_up += n.z();
+      if (c.z() < -0.2 && c.z() > -2.8 && radius > 0.9)
+        out.tube_out += n.dot(Eigen::Vector3f(c.x(), c.y(), 0.0f));
+    }
+    return out;
+  };
+  ASSERT_GT(sides(mesh).plate_up, 0.0);
+  ASSERT_LT(sides(mesh).tube_out, 0.0);
+  MeshRepairSummary summary;
+  const TriangleMesh out = RepairMesh(mesh, MeshRepairOptions{}, &summary);
+  EXPECT_GT(summary.fold_faces, 0u) << summary.Report();
+  EXPECT_GT(sides(out).plate_up, 0.0) << summary.Report();
+  EXPECT_GT(sides(out).tube_out, 0.0) << summary.Report();
+  EXPECT_TRUE(summary.manifold);
+}
+
 TEST(MeshRepair, DetectsAndRemovesSelfIntersections) {
   TriangleMesh a = testing::IcoSphere(2);
   TriangleMesh b = testing::IcoSphere(2);

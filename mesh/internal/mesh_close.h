@@ -12,6 +12,7 @@ namespace ento3d::internal {
 struct CloseStats {
   size_t membrane_faces = 0;       // one-sided sheets made two-sided
   double membrane_area_mm2 = 0.0;  // one side
+  size_t fold_faces = 0;           // inside-out regions turned around
   size_t holes_filled = 0;
   size_t holes_left = 0;  // longer than the bound, or the fill failed
 };
@@ -24,9 +25,14 @@ struct CloseStats {
 // quarter and three quarters of the vertices are in `seen_from_behind`
 // (points whose normal, facing the view that saw it, points against the
 // surface's): a sheet seen from one side only (a cap, a bowl) may hide a
-// volume and stays open, and a region seen almost only from behind is a
-// part the surface reconstruction turned inside out (a leg folded at its
-// root), not a sheet (doubling those inflated the legs by a third). Each
+// volume and stays open. A region seen from behind at more than three
+// quarters of its vertices is a part the surface reconstruction folded
+// inside out (a leg joined to the body at its root: orienting the whole
+// component cannot turn it), not a sheet (doubling those inflated the legs
+// by a third): it is cut off, reversed, and its openings are filled with
+// the other holes. On the 1600 px DAISY cloud of the synthetic specimen
+// (mesh_quality_bench) this took the legs' inside-out share from 78 % to
+// 10 %, at +1.6 % of total area (the filled cuts). Each
 // membrane becomes a separate closed component of zero volume (the sheet and a
 // reversed copy sharing the sheet's border), counting both sides of the
 // membrane in the area as the specimen's exterior does. What remains open is
