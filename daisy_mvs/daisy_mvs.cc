@@ -381,14 +381,17 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
       const auto t_ncc = std::chrono::steady_clock::now();
       std::vector<const MvsView*> neighbour_views;
       for (int j : neighbours) neighbour_views.push_back(&views[j]);
-      const double thin_px =
-          options.thin_part_max_half_width * resolved.daisy.radius;
-      const cv::Mat thin = ThinPartSamples(views[i], thin_px, vd);
-      const PhotometricRefinementStats ncc = RefineDepthsPhotometrically(
-          views[i], neighbour_views, options, thin, &vd);
+      // The refinement leaves the thin parts' depths alone, so their tube
+      // offsets hold after it.
+      const cv::Mat tube_offsets = TubeOffsetsPx(
+          views[i], options.thin_part_max_half_width * resolved.daisy.radius,
+          vd);
+      const PhotometricRefinementStats ncc =
+          RefineDepthsPhotometrically(views[i], neighbour_views, options,
+                                      ThinPartSamples(tube_offsets), &vd);
       summary.photometrically_refined += ncc.refined;
       summary.thin_part_depths +=
-          MoveThinPartDepthsToTheSurface(views[i], thin_px, &vd).corrected;
+          MoveThinPartDepthsToTheSurface(views[i], tube_offsets, &vd).corrected;
       summary.seconds_refinement += Seconds(t_ncc);
     }
     if (run.store != nullptr) run.store->Save(views[i].name, key, vd);

@@ -7,11 +7,6 @@
 
 namespace ento3d {
 
-namespace {
-
-// For each sample of `view_depth`, how many pixel footprints the tube's
-// surface lies in front of its axis; -1 where the sample has no depth or is
-// not on a thin part. Empty when nothing can be thin.
 cv::Mat TubeOffsetsPx(const MvsView& view, double max_half_width_px,
                       const ViewDepth& view_depth) {
   const cv::Mat& depth = view_depth.depth;
@@ -52,20 +47,16 @@ cv::Mat TubeOffsetsPx(const MvsView& view, double max_half_width_px,
   return offsets;
 }
 
-}  // namespace
-
-cv::Mat ThinPartSamples(const MvsView& view, double max_half_width_px,
-                        const ViewDepth& view_depth) {
-  const cv::Mat offsets = TubeOffsetsPx(view, max_half_width_px, view_depth);
-  if (offsets.empty()) return cv::Mat();
-  return offsets >= 0.0f;
+cv::Mat ThinPartSamples(const cv::Mat& tube_offsets_px) {
+  if (tube_offsets_px.empty()) return cv::Mat();
+  return tube_offsets_px >= 0.0f;
 }
 
 ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
-                                             double max_half_width_px,
+                                             const cv::Mat& tube_offsets_px,
                                              ViewDepth* view_depth) {
   ThinPartStats stats;
-  const cv::Mat offsets = TubeOffsetsPx(view, max_half_width_px, *view_depth);
+  const cv::Mat& offsets = tube_offsets_px;
   if (offsets.empty()) return stats;
   cv::Mat& depth = view_depth->depth;
   const double inv_focal = 1.0 / view.camera.MeanFocalLength();

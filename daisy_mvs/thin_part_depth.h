@@ -20,21 +20,28 @@ struct ThinPartStats {
   long corrected = 0;  // depths moved to the tube's surface
 };
 
-// The samples of `view_depth` (the strided map of `view`) with a depth whose
-// pixel lies on a part of `view.mask` at most `max_half_width_px` pixels
-// wide on either side of its centre line: CV_8U, 255 on such parts. Empty
-// when max_half_width_px <= 0 or the view has no mask. The photometric
-// refinement leaves these to the tube model: its windows there hold mostly
-// silhouette pixels, and at 1600 px (daisy_mvs_bench, stride 4) refining
-// them put the legs' depths 1.28 ground px behind the surface (0.34 when
-// they are left to the tube) and their median accuracy at 1.07 (0.73).
-cv::Mat ThinPartSamples(const MvsView& view, double max_half_width_px,
-                        const ViewDepth& view_depth);
+// For each sample of `view_depth` (the strided map of `view`) with a depth
+// whose pixel lies on a part of `view.mask` at most `max_half_width_px`
+// pixels wide on either side of its centre line, how many pixel footprints
+// the modelled tube's surface lies in front of the part's axis; -1 at every
+// other sample (CV_32F, the depth map's size). Empty when max_half_width_px
+// <= 0 or the view has no mask.
+cv::Mat TubeOffsetsPx(const MvsView& view, double max_half_width_px,
+                      const ViewDepth& view_depth);
 
-// Moves each depth of ThinPartSamples to the modelled tube surface. Does
-// nothing when max_half_width_px <= 0 or the view has no mask.
+// The thin-part samples of TubeOffsetsPx: CV_8U, 255 on them; empty when
+// `tube_offsets_px` is. The photometric refinement leaves these to the tube
+// model: its windows there hold mostly silhouette pixels, and at 1600 px
+// (daisy_mvs_bench, stride 4) refining them put the legs' depths 1.28
+// ground px behind the surface (0.34 when they are left to the tube) and
+// their median accuracy at 1.07 (0.73).
+cv::Mat ThinPartSamples(const cv::Mat& tube_offsets_px);
+
+// Moves each depth of `view_depth` with an offset in `tube_offsets_px`
+// (TubeOffsetsPx of the same map) to the modelled tube surface. Does
+// nothing when `tube_offsets_px` is empty.
 ThinPartStats MoveThinPartDepthsToTheSurface(const MvsView& view,
-                                             double max_half_width_px,
+                                             const cv::Mat& tube_offsets_px,
                                              ViewDepth* view_depth);
 
 }  // namespace ento3d

@@ -35,8 +35,8 @@ double InFrontPx(const Scene& scene, int x, int y) {
 
 TEST(ThinPartDepth, ABarMovesToItsRoundSurfaceAndAWidePartStays) {
   Scene scene = MakeScene();
-  const ThinPartStats stats =
-      MoveThinPartDepthsToTheSurface(scene.view, 4.0, &scene.depth);
+  const ThinPartStats stats = MoveThinPartDepthsToTheSurface(
+      scene.view, TubeOffsetsPx(scene.view, 4.0, scene.depth), &scene.depth);
   // Centre line: a full radius in front of the axis.
   EXPECT_NEAR(InFrontPx(scene, 50, 43), 3.5, 1e-3);
   // One pixel off the centre line, and the silhouette's pixels (3 px off):
@@ -55,7 +55,8 @@ TEST(ThinPartDepth, ABarMovesToItsRoundSurfaceAndAWidePartStays) {
 
 TEST(ThinPartDepth, SamplesMarkTheBarAndStridedMaps) {
   Scene scene = MakeScene();
-  const cv::Mat thin = ThinPartSamples(scene.view, 4.0, scene.depth);
+  const cv::Mat thin =
+      ThinPartSamples(TubeOffsetsPx(scene.view, 4.0, scene.depth));
   ASSERT_EQ(thin.size(), scene.depth.depth.size());
   EXPECT_EQ(thin.at<uint8_t>(43, 50), 255);  // the bar
   EXPECT_EQ(thin.at<uint8_t>(40, 50), 255);  // its silhouette row
@@ -64,15 +65,21 @@ TEST(ThinPartDepth, SamplesMarkTheBarAndStridedMaps) {
   EXPECT_EQ(cv::countNonZero(thin), 7 * 100);
   // A sample without a depth is not marked (nothing to move).
   scene.depth.depth.at<float>(43, 50) = 0.0f;
-  EXPECT_EQ(ThinPartSamples(scene.view, 4.0, scene.depth).at<uint8_t>(43, 50),
+  EXPECT_EQ(ThinPartSamples(TubeOffsetsPx(scene.view, 4.0, scene.depth))
+                .at<uint8_t>(43, 50),
             0);
-  EXPECT_TRUE(ThinPartSamples(scene.view, 0.0, scene.depth).empty());
+  EXPECT_TRUE(
+      ThinPartSamples(TubeOffsetsPx(scene.view, 0.0, scene.depth)).empty());
 
   Scene off = MakeScene();
-  EXPECT_EQ(MoveThinPartDepthsToTheSurface(off.view, 0.0, &off.depth).corrected,
+  EXPECT_EQ(MoveThinPartDepthsToTheSurface(
+                off.view, TubeOffsetsPx(off.view, 0.0, off.depth), &off.depth)
+                .corrected,
             0);
   // A bar wider than the limit (3.5 > 3) is left alone.
-  EXPECT_EQ(MoveThinPartDepthsToTheSurface(off.view, 3.0, &off.depth).corrected,
+  EXPECT_EQ(MoveThinPartDepthsToTheSurface(
+                off.view, TubeOffsetsPx(off.view, 3.0, off.depth), &off.depth)
+                .corrected,
             0);
 
   // Stride 2: map pixel (c, r) is image pixel (2c, 2r); row 43 is not on
@@ -80,7 +87,9 @@ TEST(ThinPartDepth, SamplesMarkTheBarAndStridedMaps) {
   Scene strided = MakeScene();
   strided.depth.stride = 2;
   strided.depth.depth = cv::Mat(50, 50, CV_32F, cv::Scalar(kDepth));
-  MoveThinPartDepthsToTheSurface(strided.view, 4.0, &strided.depth);
+  MoveThinPartDepthsToTheSurface(
+      strided.view, TubeOffsetsPx(strided.view, 4.0, strided.depth),
+      &strided.depth);
   EXPECT_NEAR((kDepth - strided.depth.depth.at<float>(21, 25)) / kFootprint,
               std::sqrt(3.5 * 3.5 - 1.0), 1e-3);
   EXPECT_EQ(strided.depth.depth.at<float>(35, 25), kDepth);  // row 70
