@@ -49,13 +49,21 @@ std::vector<char> OutsideBehind(const SurfaceMesh& sm) {
   return outside;
 }
 
-// Regions of `outside` faces connected to a border edge, kept where enough
-// of their vertices were seen from behind.
+// What the closing does with a face.
+enum RegionKind : char {
+  kSurface = 0,   // left as it is
+  kMembrane = 1,  // on a sheet seen from both sides: made two-sided
+  kFold = 2,      // on a region folded inside out: turned around
+};
+
+// Per face, a RegionKind: regions of `outside` faces connected to a border
+// edge are membranes where enough of their vertices were seen from behind,
+// and folds where almost all were.
 std::vector<char> Membranes(const SurfaceMesh& sm,
                             const std::vector<char>& outside,
                             const std::set<Point3>& seen_from_behind) {
   constexpr double kMinBehindFraction = 0.25;
-  std::vector<char> membrane(sm.num_faces(), 0);
+  std::vector<char> membrane(sm.num_faces(), kSurface);
   std::vector<char> visited(sm.num_faces(), 0);
   for (Halfedge b : sm.halfedges()) {
     if (!sm.is_border(b)) continue;
@@ -85,7 +93,7 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
     const double fraction = double(behind) / vertices.size();
     if (fraction < kMinBehindFraction) continue;
     // Seen almost only from behind: a fold turned the part inside out.
-    const char kind = fraction > 1.0 - kMinBehindFraction ? 2 : 1;
+    const char kind = fraction > 1.0 - kMinBehindFraction ? kFold : kMembrane;
     for (Face f : region) membrane[f.idx()] = kind;
   }
   return membrane;
@@ -97,7 +105,7 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
 // it; the soup conversion splits it and the split is stitched back.
 SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
   auto in = [&](Face f) {
-    return f != SurfaceMesh::null_face() && membrane[f.idx()] == 1;
+    return f != SurfaceMesh::null_face() && membrane[f.idx()] == kMembrane;
   };
   std::vector<Point3> points;
   std::vector<int> top(sm.num_vertices(), -1), bottom(sm.num_vertices(), -1);
@@ -116,7 +124,7 @@ SurfaceMesh TwoSided(const SurfaceMesh& sm, const std::vector<char>& membrane) {
     if (border) bottom[v.idx()] = static_cast<int>(index(v, top));
   }
   for (Face f : sm.faces()) {
-    if (membrane[f.idx()] != 1) continue;
+    if (membrane[f.idx()] != kMembrane) continue;
     std::array<Vertex, 3> v;
     int k = 0;
     for (Vertex u : CGAL::vertices_around_face(sm.halfedge(f), sm)) v[k++] = u;
@@ -144,7 +152,7 @@ SurfaceMesh Reversed(const SurfaceMesh& sm, const std::vector<char>& kind) {
   std::vector<int> map(sm.num_vertices(), -1);
   std::vector<std::array<size_t, 3>> polygons;
   for (Face f : sm.faces()) {
-    if (kind[f.idx()] != 2) continue;
+    if (kind[f.idx()] != kFold) continue;
     std::array<size_t, 3> p;
     int k = 0;
     for (Vertex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
@@ -182,9 +190,9 @@ void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
   SurfaceMesh sheet, folds;
   std::vector<Face> doomed;
   for (Face f : sm->faces()) {
-    if (!membrane[f.idx()]) continue;
+    if (membrane[f.idx()] == kSurface) continue;
     doomed.push_back(f);
-    if (membrane[f.idx()] == 1) {
+    if (membrane[f.idx()] == kMembrane) {
       ++stats->membrane_faces;
       stats->membrane_area_mm2 += PMP::face_area(f, *sm);
     } else {
