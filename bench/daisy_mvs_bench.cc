@@ -12,7 +12,8 @@
 //   [--carve VIEWS] [--carve-misses K] [--consistency-px PX]
 //   [--min-consistent PAIRS] [--ratio R] [--thin RADII] [--cross-view N]
 //   [--cross-view-px PX] [--cross-view-views N] [--no-average]
-//   [--min-texture STD] [--ncc-min-texture STD] [--truth-check]
+//   [--min-texture STD] [--ncc-min-texture STD] [--ncc-shading-sigma S]
+//   [--truth-check]
 //   [--truth-only]
 // Also per-view depth errors per part against truth/depth (signed: a bias
 // shows there first). --truth-check adds two checks of the render itself:
@@ -297,6 +298,8 @@ int main(int argc, char** argv) {
       options.stride = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--min-texture") && i + 1 < argc)
       options.min_texture_std = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ncc-shading-sigma") && i + 1 < argc)
+      options.ncc_shading_removal_sigma = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--ncc-min-texture") && i + 1 < argc)
       options.ncc_min_texture_std = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)

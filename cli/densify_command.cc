@@ -176,6 +176,11 @@ void AddDensifyCommand(CLI::App& app) {
                   "Keep DAISY's depth where the NCC window's grey levels vary "
                   "by less than this standard deviation (too flat to refine)")
       ->capture_default_str();
+  cmd->add_option("--ncc-shading-sigma", m.ncc_shading_removal_sigma,
+                  "Divide images by their blur of this sigma before the NCC "
+                  "refinement, removing the shading of a lamp that moves "
+                  "with the camera (0 = off)")
+      ->capture_default_str();
   cmd->add_option("--neighbours", m.num_neighbours,
                   "Neighbour views per reference view")
       ->capture_default_str();

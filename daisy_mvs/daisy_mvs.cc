@@ -288,6 +288,19 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
   resolved.daisy = options.DaisyForWidth(views.front().gray.cols);
   summary.daisy_radius = resolved.daisy.radius;
   DescriptorCache cache(views, masks, resolved, &summary.seconds_descriptors);
+  // The views as the photometric refinement sees them: shading removed,
+  // made when a view is first needed.
+  std::vector<MvsView> ncc_views = views;
+  std::vector<bool> shading_removed(views.size(), false);
+  auto shading_free = [&](int j) -> const MvsView& {
+    if (options.ncc_shading_removal_sigma > 0 && !shading_removed[j]) {
+      MvsView& v = ncc_views[j];
+      v.gray = RemoveShading(FillBackground(v.gray, v.mask),
+                             options.ncc_shading_removal_sigma);
+      shading_removed[j] = true;
+    }
+    return ncc_views[j];
+  };
   std::vector<std::vector<int>> view_neighbours(views.size());
   Progress progress("densify views", static_cast<long>(views.size()));
   for (int i = 0; i < static_cast<int>(views.size()); ++i) {
@@ -379,15 +392,16 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
     summary.consistent_depths += cv::countNonZero(vd.depth > 0);
     {
       const auto t_ncc = std::chrono::steady_clock::now();
+      for (int j : neighbours) shading_free(j);
       std::vector<const MvsView*> neighbour_views;
-      for (int j : neighbours) neighbour_views.push_back(&views[j]);
+      for (int j : neighbours) neighbour_views.push_back(&ncc_views[j]);
       // The refinement leaves the thin parts' depths alone, so their tube
       // offsets hold after it.
       const cv::Mat tube_offsets = TubeOffsetsPx(
           views[i], options.thin_part_max_half_width * resolved.daisy.radius,
           vd);
       const PhotometricRefinementStats ncc =
-          RefineDepthsPhotometrically(views[i], neighbour_views, options,
+          RefineDepthsPhotometrically(shading_free(i), neighbour_views, options,
                                       ThinPartSamples(tube_offsets), &vd);
       summary.photometrically_refined += ncc.refined;
       summary.thin_part_depths +=

@@ -15,6 +15,7 @@
 #include "core/test_util.h"
 #include "daisy_mvs/colmap_depth_map.h"
 #include "daisy_mvs/epipolar_matcher.h"
+#include "daisy_mvs/image_preparation.h"
 #include "daisy_mvs/photometric_refinement.h"
 
 namespace ento3d {
@@ -36,9 +37,11 @@ double Texture(const Eigen::Vector3d& x) {
 }
 
 // Renders a textured sphere at the origin with 2x2 supersampling; returns
-// the true depth too.
+// the true depth too. With `head_lamp` the texture is shaded by a lamp 25 mm
+// above the lens (30 % ambient), so each view shades a point differently.
 MvsView RenderView(const Camera& camera, const Rigid3& cam_from_world,
-                   const std::string& name, cv::Mat* true_depth) {
+                   const std::string& name, cv::Mat* true_depth,
+                   bool head_lamp = false) {
   MvsView view;
   view.name = name;
   view.camera = camera;
@@ -48,6 +51,7 @@ MvsView RenderView(const Camera& camera, const Rigid3& cam_from_world,
   *true_depth = cv::Mat::zeros(camera.height, camera.width, CV_32F);
   const Rigid3 world_from_cam = cam_from_world.Inverse();
   const Eigen::Vector3d centre = world_from_cam.translation;
+  const Eigen::Vector3d lamp = world_from_cam * Eigen::Vector3d(0, -25, 0);
   for (int y = 0; y < camera.height; ++y) {
     for (int x = 0; x < camera.width; ++x) {
       double sum = 0;
@@ -61,7 +65,16 @@ MvsView RenderView(const Camera& camera, const Rigid3& cam_from_world,
         sphere.radius = kSphereRadius;
         double near_depth, far_depth;
         if (RayDepthRange(centre, ray, sphere, &near_depth, &far_depth)) {
-          sum += Texture(centre + near_depth * ray);
+          const Eigen::Vector3d p = centre + near_depth * ray;
+          double shade = 1.0;
+          if (head_lamp) {
+            shade = 0.3 + 0.7 * std::max(0.0, p.normalized().dot(
+                                                  (lamp - p).normalized()));
+          }
+          // Under the lamp a faint texture (a quarter of the contrast), as
+          // on a specimen, so that the shading weighs in the windows.
+          sum += head_lamp ? shade * (128 + 0.25 * (Texture(p) - 128))
+                           : Texture(p);
           ++hits;
         } else {
           sum += 20;
@@ -90,7 +103,7 @@ struct SphereScene {
 
 // Views on two tilts (-15, 15) x `pans`; `render` false leaves the images
 // empty (poses only).
-SphereScene MakeScene(int pans, bool render = true) {
+SphereScene MakeScene(int pans, bool render = true, bool head_lamp = false) {
   RigConfig config;
   config.camera.model = "PINHOLE";
   config.camera.width = 240;
@@ -105,8 +118,8 @@ SphereScene MakeScene(int pans, bool render = true) {
   for (const RigView& v : rig.views()) {
     cv::Mat depth;
     if (render) {
-      scene.views.push_back(
-          RenderView(rig.MakeCamera(), rig.CamFromWorld(v), v.name, &depth));
+      scene.views.push_back(RenderView(rig.MakeCamera(), rig.CamFromWorld(v),
+                                       v.name, &depth, head_lamp));
     } else {
       MvsView view;
       view.name = v.name;
@@ -263,6 +276,54 @@ TEST(DaisyMvs, RecoversSphereDepth) {
 
 // Depths moved 2 ground pixels behind (or 1.5 in front of) the sphere come
 // back to it, without bias; with the window radius 0 nothing moves.
+// The depths of `ref` (true ones scaled by offset_px ground pixels, every
+// kRefineStride-th pixel) refined against `neighbours`; the median |error|
+// and signed error (+ = behind), in ground pixels, of those that moved.
+constexpr int kRefineStride = 2;
+struct RefinedErrors {
+  PhotometricRefinementStats stats;
+  size_t moved = 0;
+  double median_abs = 0, median_signed = 0;
+};
+RefinedErrors RefineFromOffset(const MvsView& ref,
+                               const std::vector<const MvsView*>& neighbours,
+                               const cv::Mat& truth,
+                               const DaisyMvsOptions& options,
+                               double offset_px) {
+  const double focal = ref.camera.MeanFocalLength();
+  ViewDepth vd;
+  vd.stride = kRefineStride;
+  vd.depth = cv::Mat::zeros(ref.gray.rows / kRefineStride,
+                            ref.gray.cols / kRefineStride, CV_32F);
+  for (int r = 0; r < vd.depth.rows; ++r)
+    for (int c = 0; c < vd.depth.cols; ++c)
+      if (ref.mask.at<uint8_t>(r * kRefineStride, c * kRefineStride))
+        vd.depth.at<float>(r, c) =
+            truth.at<float>(r * kRefineStride, c * kRefineStride) *
+            static_cast<float>(1 + offset_px / focal);
+  const cv::Mat before = vd.depth.clone();
+  RefinedErrors out;
+  out.stats =
+      RefineDepthsPhotometrically(ref, neighbours, options, cv::Mat(), &vd);
+  std::vector<double> signed_error, error;
+  for (int r = 0; r < vd.depth.rows; ++r) {
+    for (int c = 0; c < vd.depth.cols; ++c) {
+      const float d = vd.depth.at<float>(r, c);
+      if (d <= 0 || d == before.at<float>(r, c)) continue;
+      const double t = truth.at<float>(r * kRefineStride, c * kRefineStride);
+      signed_error.push_back((d - t) / (t / focal));
+      error.push_back(std::abs(signed_error.back()));
+    }
+  }
+  out.moved = error.size();
+  if (error.empty()) return out;
+  std::sort(error.begin(), error.end());
+  std::sort(signed_error.begin(), signed_error.end());
+  out.median_abs = error[error.size() / 2];
+  out.median_signed = signed_error[signed_error.size() / 2];
+  return out;
+}
+
 TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
   const SphereScene scene = MakeScene(20);
   BoundingSphere sphere;
@@ -303,36 +364,62 @@ TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
     EXPECT_GT(half_stats.refined, 0);
     EXPECT_EQ(cv::norm(half.depth, before, cv::NORM_INF, skip), 0.0);
 
-    const PhotometricRefinementStats stats = RefineDepthsPhotometrically(
-        ref, neighbours, DaisyMvsOptions(), cv::Mat(), &vd);
-    EXPECT_EQ(stats.skipped, 0);
+    const RefinedErrors e =
+        RefineFromOffset(ref, neighbours, scene.true_depths[reference],
+                         DaisyMvsOptions(), offset_px);
+    EXPECT_EQ(e.stats.skipped, 0);
     // Most move; near the silhouette the minimum may lie at the bound.
-    EXPECT_GT(stats.refined, 0.6 * stats.depths);
-    std::vector<double> signed_error, error;  // of the depths that moved
-    for (int r = 0; r < vd.depth.rows; ++r) {
-      for (int c = 0; c < vd.depth.cols; ++c) {
-        const float d = vd.depth.at<float>(r, c);
-        if (d <= 0 || d == before.at<float>(r, c)) continue;
-        const double t = truth.at<float>(r * kStride, c * kStride);
-        signed_error.push_back((d - t) / (t / focal));
-        error.push_back(std::abs(signed_error.back()));
-      }
-    }
-    ASSERT_GT(error.size(), 500u);
-    std::sort(error.begin(), error.end());
-    std::sort(signed_error.begin(), signed_error.end());
+    EXPECT_GT(e.stats.refined, 0.6 * e.stats.depths);
+    ASSERT_GT(e.moved, 500u);
     SCOPED_TRACE(offset_px);
     std::printf(
         "offset %+.1f px: %ld of %ld refined (%ld at the search bound), "
         "median |error| %.3f px, signed %+.3f\n",
-        offset_px, stats.refined, stats.depths, stats.at_bound,
-        error[error.size() / 2], signed_error[signed_error.size() / 2]);
+        offset_px, e.stats.refined, e.stats.depths, e.stats.at_bound,
+        e.median_abs, e.median_signed);
     // Measured with the defaults: median |error| 0.44 px, signed +0.02 from
     // +2 px; 0.45 and -0.003 from -1.5 px (unbiased; the spread is that of
     // a 5 x 5 window on this smooth texture, whose minimum is broad).
-    EXPECT_LT(error[error.size() / 2], 0.6);
-    EXPECT_LT(std::abs(signed_error[signed_error.size() / 2]), 0.15);
+    EXPECT_LT(e.median_abs, 0.6);
+    EXPECT_LT(std::abs(e.median_signed), 0.15);
   }
+}
+
+// A lamp on the camera shades each point differently in each view: on a
+// faint texture the shading's gradients weigh in NCC's windows and scatter
+// the minima, unless the images are divided by their local mean first (as
+// RunDaisyMvs does with ncc_shading_removal_sigma). Measured: median |error|
+// 0.98 px shaded, 0.58 px with the shading removed (signed -0.02, +0.07).
+TEST(DaisyMvs, ShadingRemovalSteadiesRefinementUnderAHeadLamp) {
+  SphereScene scene = MakeScene(20, true, /*head_lamp=*/true);
+  BoundingSphere sphere;
+  sphere.radius = 12;
+  const int reference = 1;
+  const std::vector<int> chosen =
+      SelectNeighbours(scene.views, reference, sphere, 4, 5, 50);
+  const DaisyMvsOptions options;
+  ASSERT_GT(options.ncc_shading_removal_sigma, 0);
+  std::vector<MvsView> shading_free = scene.views;
+  for (MvsView& v : shading_free)
+    v.gray = RemoveShading(FillBackground(v.gray, v.mask),
+                           options.ncc_shading_removal_sigma);
+  std::vector<double> abs_error, bias;
+  for (const std::vector<MvsView>* views : {&scene.views, &shading_free}) {
+    std::vector<const MvsView*> neighbours;
+    for (int j : chosen) neighbours.push_back(&(*views)[j]);
+    const RefinedErrors e =
+        RefineFromOffset((*views)[reference], neighbours,
+                         scene.true_depths[reference], options, 1.5);
+    ASSERT_GT(e.moved, 500u);
+    std::printf("%s: median |error| %.3f px, signed %+.3f\n",
+                views == &scene.views ? "shaded" : "shading removed",
+                e.median_abs, e.median_signed);
+    abs_error.push_back(e.median_abs);
+    bias.push_back(e.median_signed);
+  }
+  EXPECT_LT(abs_error[1], 0.75 * abs_error[0]);
+  EXPECT_LT(abs_error[1], 0.7);
+  EXPECT_LT(std::abs(bias[1]), 0.15);
 }
 
 TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {

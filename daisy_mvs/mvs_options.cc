@@ -37,9 +37,9 @@ std::string DaisyMvsOptions::MatchingFingerprint() const {
       << mask_dilation_px << " hmask " << mask_descriptor_histograms << " fill "
       << fill_background << " ncc " << ncc_window_radius << " "
       << ncc_silhouette_margin_px << " " << ncc_search_ground_px << " "
-      << ncc_step_ground_px << " " << ncc_min_texture_std << " carve "
-      << search_carving_views << " " << search_carving_misses << " thin "
-      << thin_part_max_half_width;
+      << ncc_step_ground_px << " " << ncc_min_texture_std << " "
+      << ncc_shading_removal_sigma << " carve " << search_carving_views << " "
+      << search_carving_misses << " thin " << thin_part_max_half_width;
   return out.str();
 }
 
@@ -76,6 +76,10 @@ bool DaisyMvsOptions::Check(std::string* error) const {
     return fail(
         StrCat("ncc_silhouette_margin_px = ", ncc_silhouette_margin_px,
                ". Violated constraint: 0 <= ncc_silhouette_margin_px <= 8"));
+  if (!(ncc_shading_removal_sigma >= 0))
+    return fail(
+        StrCat("ncc_shading_removal_sigma = ", ncc_shading_removal_sigma,
+               ". Violated constraint: ncc_shading_removal_sigma >= 0"));
   if (!(ncc_min_texture_std >= 0))
     return fail(StrCat("ncc_min_texture_std = ", ncc_min_texture_std,
                        ". Violated constraint: ncc_min_texture_std >= 0"));

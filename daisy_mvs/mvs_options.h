@@ -24,12 +24,14 @@ struct DaisyMvsOptions {
   // daisy with the radius chosen for views `width` pixels wide.
   DaisyOptions DaisyForWidth(int width) const;
 
-  // Before the descriptors, each image may be divided by its Gaussian blur
-  // of this sigma (pixels; 0 = off), removing smooth shading that follows a
-  // lamp mounted on the camera. Off: on the synthetic specimen (head lamp)
-  // sigma 8 lowered completeness at 2 ground px from 0.90 to 0.86 for no
-  // accuracy gain.
-  double shading_removal_sigma = 0.0;
+  // Before the descriptors, each image is divided by its Gaussian blur of
+  // this sigma (pixels; 0 = off), removing smooth shading that follows a
+  // lamp mounted on the camera. The synthetic specimen (head lamp, 1600 px,
+  // daisy_mvs_bench stride 4, with ncc_shading_removal_sigma 3): 4 takes the
+  // median accuracy from 0.620 to 0.588 ground px at equal completeness at
+  // 2 ground px (0.785, 0.784); 10 gives 0.607, and in session 8 a sigma of
+  // 8 alone lowered completeness from 0.90 to 0.86.
+  double shading_removal_sigma = 4.0;
 
   // Before the descriptors, background pixels (outside the view's mask)
   // take the value of their nearest specimen pixel, so that silhouettes,
@@ -89,6 +91,17 @@ struct DaisyMvsOptions {
   double ncc_search_ground_px = 6.0;
   double ncc_step_ground_px = 0.25;
   double ncc_min_texture_std = 1.0;
+  // The refinement correlates images divided by their Gaussian blur of
+  // this sigma (pixels; 0 = the grey images as they are), background filled
+  // first: a lamp that moves with the camera shades the same surface point
+  // differently in each view, and NCC, which ignores only a window's gain
+  // and offset, follows the shading behind a curved surface. Then
+  // ncc_min_texture_std is in units of that ratio image (96 grey levels per
+  // unit ratio: 1 is a 1 % contrast). The synthetic specimen (head lamp,
+  // 1600 px, stride 4): 3 takes the median accuracy from 0.656 to 0.620
+  // ground px (body 0.670 to 0.609), 6 to 0.629, 2 is worse than 3; the
+  // same render lit evenly (ambient 1) gives 0.539 with neither.
+  double ncc_shading_removal_sigma = 3.0;
 
   // Depths on parts at most this many DAISY radii wide on either side of
   // their centre line in the mask (legs, antennae) are not refined
