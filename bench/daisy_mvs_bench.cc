@@ -289,6 +289,8 @@ int main(int argc, char** argv) {
   const fs::path folder = argv[1];
   DaisyMvsOptions options;
   options.stride = 2;
+  // As `ento3d densify` in a rig folder: the lamp moves with the camera.
+  options.shading_removal_sigma = DaisyMvsOptions::kCameraLampShadingSigma;
   int runs = 1;
   bool strict = true;
   int radius = 0;  // 0: the paper's 15 px scaled to the image width
@@ -381,9 +383,10 @@ int main(int argc, char** argv) {
 
     std::printf(
         "daisy_mvs_bench: %s, %zu views %dx%d, stride %d, DAISY radius %d, "
-        "%u cores\n",
+        "shading sigma %.1f (NCC %.1f), %u cores\n",
         folder.c_str(), views.size(), views[0].gray.cols, views[0].gray.rows,
         options.stride, tolerant.summary.daisy_radius,
+        options.shading_removal_sigma, options.ncc_shading_removal_sigma,
         std::thread::hardware_concurrency());
     std::printf(
         "ground pixel %.4f mm; time %.1f s (median of %zu); peak RSS "

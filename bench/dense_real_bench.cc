@@ -6,7 +6,8 @@
 // agreement, time (median of --runs), peak memory, and a picture of the
 // cloud from three sides.
 //   dense_real_bench DATASETS [--only temple|dtu] [--stride N] [--runs R]
-//       [--dtu-scale S] [--min-texture STD] [--pictures DIR]
+//       [--dtu-scale S] [--min-texture STD] [--shading-sigma S]
+//       [--ncc-shading-sigma S] [--pictures DIR]
 // Masks for scoring: DTU's own. templeRing has none, and is matched without
 // (as scripts/demo does): its silhouette for scoring is the bright plaster
 // against the black cloth (grey > 40 after a 5x5 median, inside the box's
@@ -338,7 +339,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: dense_real_bench DATASETS [--only temple|dtu] "
                  "[--stride N] [--runs R] [--dtu-scale S] [--min-texture STD] "
-                 "[--pictures DIR]\n");
+                 "[--shading-sigma S] [--ncc-shading-sigma S] [--pictures "
+                 "DIR]\n");
     return 2;
   }
   const fs::path datasets = argv[1];
@@ -346,6 +348,7 @@ int main(int argc, char** argv) {
   int stride = 2, runs = 1;
   double dtu_scale = 0.5;
   double min_texture = -1;  // < 0: the library's default
+  double shading_sigma = -1, ncc_shading_sigma = -1;  // likewise
   fs::path pictures;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
@@ -358,6 +361,10 @@ int main(int argc, char** argv) {
       dtu_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--min-texture") && i + 1 < argc)
       min_texture = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--shading-sigma") && i + 1 < argc)
+      shading_sigma = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ncc-shading-sigma") && i + 1 < argc)
+      ncc_shading_sigma = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--pictures") && i + 1 < argc)
       pictures = argv[++i];
   }
@@ -369,13 +376,16 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "dense_real_bench: %u cores; stride %d; DTU scaled by %.2f; minimum "
-      "texture %s\n"
+      "texture %s; shading sigma %s / NCC %s\n"
       "| set | views | size | points | in box | completeness in masks "
       "(pooled / median view) | agreement median (px) | within 1 px | "
       "within 2 px | time (s) | peak (GB) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n",
       std::thread::hardware_concurrency(), stride, dtu_scale,
-      min_texture < 0 ? "default" : std::to_string(min_texture).c_str());
+      min_texture < 0 ? "default" : std::to_string(min_texture).c_str(),
+      shading_sigma < 0 ? "default" : std::to_string(shading_sigma).c_str(),
+      ncc_shading_sigma < 0 ? "default"
+                            : std::to_string(ncc_shading_sigma).c_str());
   std::vector<std::string> notes;
   try {
     for (const std::string& which :
@@ -384,6 +394,9 @@ int main(int argc, char** argv) {
       RealSet set = which == "temple" ? LoadTemple(datasets, stride)
                                       : LoadDtu(datasets, stride, dtu_scale);
       if (min_texture >= 0) set.options.min_texture_std = min_texture;
+      if (shading_sigma >= 0) set.options.shading_removal_sigma = shading_sigma;
+      if (ncc_shading_sigma >= 0)
+        set.options.ncc_shading_removal_sigma = ncc_shading_sigma;
       std::vector<double> seconds;
       DaisyMvsResult result;
       for (int r = 0; r < runs; ++r) {

@@ -199,10 +199,13 @@ void AddDensifyCommand(CLI::App& app) {
                   "4; the paper's is 15)")
       ->each(
           [mvs = &m](const std::string&) { mvs->auto_daisy_radius = false; });
-  cmd->add_option("--shading-sigma", m.shading_removal_sigma,
-                  "Divide images by their blur of this sigma before matching "
-                  "(0 = off)")
-      ->capture_default_str();
+  CLI::Option* shading_sigma = cmd->add_option(
+      "--shading-sigma", m.shading_removal_sigma,
+      "Divide images by their blur of this sigma before the descriptors (0 = "
+      "off; default: " +
+          std::to_string(DaisyMvsOptions::kCameraLampShadingSigma)
+              .substr(0, 3) +
+          " in a rig folder, whose lamp moves with the camera, else 0)");
   cmd->add_option("--refine-steps", m.refinement_steps,
                   "Sub-sample refinement steps per sample (0 = parabola only)")
       ->capture_default_str();
@@ -255,7 +258,19 @@ void AddDensifyCommand(CLI::App& app) {
   cmd->add_option("--cache-gb", m.descriptor_cache_gb,
                   "Memory for cached descriptors")
       ->capture_default_str();
-  cmd->callback([options] { RunDensify(*options); });
+  cmd->callback([options, shading_sigma] {
+    std::error_code ec;
+    if (shading_sigma->count() == 0 &&
+        fs::exists(fs::path(options->folder) / "rig.yaml", ec)) {
+      options->mvs.shading_removal_sigma =
+          DaisyMvsOptions::kCameraLampShadingSigma;
+      LogInfo(
+          "densify: rig folder (lamp on the camera arm): shading removed "
+          "before the descriptors, sigma ",
+          options->mvs.shading_removal_sigma, " px");
+    }
+    RunDensify(*options);
+  });
 }
 
 }  // namespace ento3d::cli

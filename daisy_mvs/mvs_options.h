@@ -24,14 +24,18 @@ struct DaisyMvsOptions {
   // daisy with the radius chosen for views `width` pixels wide.
   DaisyOptions DaisyForWidth(int width) const;
 
-  // Before the descriptors, each image is divided by its Gaussian blur of
-  // this sigma (pixels; 0 = off), removing smooth shading that follows a
-  // lamp mounted on the camera. The synthetic specimen (head lamp, 1600 px,
-  // daisy_mvs_bench stride 4, with ncc_shading_removal_sigma 3): 4 takes the
-  // median accuracy from 0.620 to 0.588 ground px at equal completeness at
-  // 2 ground px (0.785, 0.784); 10 gives 0.607, and in session 8 a sigma of
-  // 8 alone lowered completeness from 0.90 to 0.86.
-  double shading_removal_sigma = 4.0;
+  // Before the descriptors, each image may be divided by its Gaussian blur
+  // of this sigma (pixels; 0 = off), removing smooth shading that follows a
+  // lamp mounted on the camera, as on the rig (`ento3d densify` uses
+  // kCameraLampShadingSigma in a folder with a rig.yaml). Synthetic
+  // specimen (head lamp, 1600 px, daisy_mvs_bench stride 4, with
+  // ncc_shading_removal_sigma 3): 4 takes the median accuracy from 0.620 to
+  // 0.588 ground px at equal completeness at 2 ground px (0.785, 0.784); 10
+  // gives 0.607. Off by default: under fixed lights the shading is the same
+  // in every view and a signal, and 4 lowers templeRing's completeness in
+  // the masks from 0.601 to 0.570 (dense_real_bench stride 2).
+  double shading_removal_sigma = 0.0;
+  static constexpr double kCameraLampShadingSigma = 4.0;
 
   // Before the descriptors, background pixels (outside the view's mask)
   // take the value of their nearest specimen pixel, so that silhouettes,
