@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
   DaisyMvsOptions options;
   options.stride = 2;
   // As `ento3d densify` in a rig folder: the lamp moves with the camera.
-  options.shading_removal_sigma = DaisyMvsOptions::kCameraLampShadingSigma;
+  options.camera_lamp = true;
   int runs = 1;
   bool strict = true;
   int radius = 0;  // 0: the paper's 15 px scaled to the image width
@@ -386,8 +386,8 @@ int main(int argc, char** argv) {
         "shading sigma %.1f (NCC %.1f), %u cores\n",
         folder.c_str(), views.size(), views[0].gray.cols, views[0].gray.rows,
         options.stride, tolerant.summary.daisy_radius,
-        options.shading_removal_sigma, options.ncc_shading_removal_sigma,
-        std::thread::hardware_concurrency());
+        options.ShadingSigmaForWidth(views[0].gray.cols),
+        options.ncc_shading_removal_sigma, std::thread::hardware_concurrency());
     std::printf(
         "ground pixel %.4f mm; time %.1f s (median of %zu); peak RSS "
         "%.2f GB\n",

@@ -202,10 +202,8 @@ void AddDensifyCommand(CLI::App& app) {
   CLI::Option* shading_sigma = cmd->add_option(
       "--shading-sigma", m.shading_removal_sigma,
       "Divide images by their blur of this sigma before the descriptors (0 = "
-      "off; default: " +
-          std::to_string(DaisyMvsOptions::kCameraLampShadingSigma)
-              .substr(0, 3) +
-          " in a rig folder, whose lamp moves with the camera, else 0)");
+      "off; default: in a rig folder, whose lamp moves with the camera, 4 at "
+      "1600 px scaled to the image width, else 0)");
   cmd->add_option("--refine-steps", m.refinement_steps,
                   "Sub-sample refinement steps per sample (0 = parabola only)")
       ->capture_default_str();
@@ -262,12 +260,10 @@ void AddDensifyCommand(CLI::App& app) {
     std::error_code ec;
     if (shading_sigma->count() == 0 &&
         fs::exists(fs::path(options->folder) / "rig.yaml", ec)) {
-      options->mvs.shading_removal_sigma =
-          DaisyMvsOptions::kCameraLampShadingSigma;
+      options->mvs.camera_lamp = true;
       LogInfo(
           "densify: rig folder (lamp on the camera arm): shading removed "
-          "before the descriptors, sigma ",
-          options->mvs.shading_removal_sigma, " px");
+          "before the descriptors");
     }
     RunDensify(*options);
   });

@@ -286,6 +286,8 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
   }
   DaisyMvsOptions resolved = options;
   resolved.daisy = options.DaisyForWidth(views.front().gray.cols);
+  resolved.shading_removal_sigma =
+      options.ShadingSigmaForWidth(views.front().gray.cols);
   summary.daisy_radius = resolved.daisy.radius;
   DescriptorCache cache(views, masks, resolved, &summary.seconds_descriptors);
   // The views as the photometric refinement sees them: shading removed,

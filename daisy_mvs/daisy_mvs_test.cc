@@ -422,6 +422,18 @@ TEST(DaisyMvs, ShadingRemovalSteadiesRefinementUnderAHeadLamp) {
   EXPECT_LT(std::abs(bias[1]), 0.15);
 }
 
+TEST(DaisyMvsOptions, CameraLampShadingScalesWithTheWidth) {
+  DaisyMvsOptions options;
+  EXPECT_EQ(options.ShadingSigmaForWidth(1600), 0.0);  // fixed lights: off
+  options.camera_lamp = true;
+  EXPECT_NEAR(options.ShadingSigmaForWidth(1600), 4.0, 0.01);
+  EXPECT_NEAR(options.ShadingSigmaForWidth(640), 1.6, 0.01);
+  EXPECT_DOUBLE_EQ(options.ShadingSigmaForWidth(2736),
+                   DaisyMvsOptions::kCameraLampShadingSigma);
+  options.shading_removal_sigma = 2.5;  // given: used as it is
+  EXPECT_EQ(options.ShadingSigmaForWidth(640), 2.5);
+}
+
 TEST(DaisyMvs, BadViewsAreSkippedWithWarnings) {
   SphereScene scene = MakeScene(20);
   scene.views[3].mask.setTo(0);

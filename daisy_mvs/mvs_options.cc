@@ -8,6 +8,12 @@
 
 namespace ento3d {
 
+double DaisyMvsOptions::ShadingSigmaForWidth(int width) const {
+  if (shading_removal_sigma > 0 || !camera_lamp || width <= 0)
+    return shading_removal_sigma;
+  return kCameraLampShadingSigma * width / kReferenceWidthPx;
+}
+
 DaisyOptions DaisyMvsOptions::DaisyForWidth(int width) const {
   DaisyOptions chosen = daisy;
   if (auto_daisy_radius && width > 0) {

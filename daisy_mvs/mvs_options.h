@@ -25,17 +25,24 @@ struct DaisyMvsOptions {
   DaisyOptions DaisyForWidth(int width) const;
 
   // Before the descriptors, each image may be divided by its Gaussian blur
-  // of this sigma (pixels; 0 = off), removing smooth shading that follows a
-  // lamp mounted on the camera, as on the rig (`ento3d densify` uses
-  // kCameraLampShadingSigma in a folder with a rig.yaml). Synthetic
-  // specimen (head lamp, 1600 px, daisy_mvs_bench stride 4, with
-  // ncc_shading_removal_sigma 3): 4 takes the median accuracy from 0.620 to
-  // 0.588 ground px at equal completeness at 2 ground px (0.785, 0.784); 10
-  // gives 0.607. Off by default: under fixed lights the shading is the same
-  // in every view and a signal, and 4 lowers templeRing's completeness in
-  // the masks from 0.601 to 0.570 (dense_real_bench stride 2).
+  // of shading_removal_sigma pixels, removing smooth shading that follows a
+  // lamp mounted on the camera. 0 (the default) is off, unless
+  // `camera_lamp` (the rig: `ento3d densify` sets it in a folder with a
+  // rig.yaml) makes it kCameraLampShadingSigma at the rig's 2736 px width,
+  // scaled to the image width like the DAISY radius (texture and shading
+  // both scale with it). Synthetic specimen (head lamp, daisy_mvs_bench,
+  // with ncc_shading_removal_sigma 3): at 1600 px, stride 4, sigma 4 takes
+  // the median accuracy from 0.620 to 0.588 ground px at equal completeness
+  // at 2 ground px (0.785, 0.784), 10 gives 0.607; at 640 px (the demo's
+  // stacked views, stride 1) 1.6 gives 0.0401 mm against 0.0436 unshaded
+  // and 0.0433 at 4. Off otherwise: under fixed lights the shading is the
+  // same in every view and a signal, and 4 lowers templeRing's
+  // completeness in the masks from 0.601 to 0.570 (dense_real_bench).
   double shading_removal_sigma = 0.0;
-  static constexpr double kCameraLampShadingSigma = 4.0;
+  bool camera_lamp = false;
+  static constexpr double kCameraLampShadingSigma = 6.84;  // 4 at 1600 px
+  // shading_removal_sigma, or the camera lamp's for views `width` wide.
+  double ShadingSigmaForWidth(int width) const;
 
   // Before the descriptors, background pixels (outside the view's mask)
   // take the value of their nearest specimen pixel, so that silhouettes,
