@@ -274,22 +274,11 @@ TEST(DaisyMvs, RecoversSphereDepth) {
   EXPECT_TRUE(result.fused.IsConsistent());
 }
 
-// Depths moved 2 ground pixels behind (or 1.5 in front of) the sphere come
-// back to it, without bias; with the window radius 0 nothing moves.
-// The depths of `ref` (true ones scaled by offset_px ground pixels, every
-// kRefineStride-th pixel) refined against `neighbours`; the median |error|
-// and signed error (+ = behind), in ground pixels, of those that moved.
+// The true depths of `ref` on its mask at every kRefineStride-th pixel,
+// moved offset_px ground pixels along their rays (+ = behind).
 constexpr int kRefineStride = 2;
-struct RefinedErrors {
-  PhotometricRefinementStats stats;
-  size_t moved = 0;
-  double median_abs = 0, median_signed = 0;
-};
-RefinedErrors RefineFromOffset(const MvsView& ref,
-                               const std::vector<const MvsView*>& neighbours,
-                               const cv::Mat& truth,
-                               const DaisyMvsOptions& options,
-                               double offset_px) {
+ViewDepth OffsetTrueDepths(const MvsView& ref, const cv::Mat& truth,
+                           double offset_px) {
   const double focal = ref.camera.MeanFocalLength();
   ViewDepth vd;
   vd.stride = kRefineStride;
@@ -301,6 +290,23 @@ RefinedErrors RefineFromOffset(const MvsView& ref,
         vd.depth.at<float>(r, c) =
             truth.at<float>(r * kRefineStride, c * kRefineStride) *
             static_cast<float>(1 + offset_px / focal);
+  return vd;
+}
+
+// Those depths refined against `neighbours`; the median |error| and signed
+// error (+ = behind), in ground pixels, of the depths that moved.
+struct RefinedErrors {
+  PhotometricRefinementStats stats;
+  size_t moved = 0;
+  double median_abs = 0, median_signed = 0;
+};
+RefinedErrors RefineFromOffset(const MvsView& ref,
+                               const std::vector<const MvsView*>& neighbours,
+                               const cv::Mat& truth,
+                               const DaisyMvsOptions& options,
+                               double offset_px) {
+  const double focal = ref.camera.MeanFocalLength();
+  ViewDepth vd = OffsetTrueDepths(ref, truth, offset_px);
   const cv::Mat before = vd.depth.clone();
   RefinedErrors out;
   out.stats =
@@ -324,6 +330,8 @@ RefinedErrors RefineFromOffset(const MvsView& ref,
   return out;
 }
 
+// Depths moved 2 ground pixels behind (or 1.5 in front of) the sphere come
+// back to it, without bias; with the window radius 0 nothing moves.
 TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
   const SphereScene scene = MakeScene(20);
   BoundingSphere sphere;
@@ -333,19 +341,9 @@ TEST(DaisyMvs, PhotometricRefinementReturnsDepthsToTheSurface) {
   for (int j : SelectNeighbours(scene.views, reference, sphere, 4, 5, 50))
     neighbours.push_back(&scene.views[j]);
   const MvsView& ref = scene.views[reference];
-  const double focal = ref.camera.MeanFocalLength();
-  constexpr int kStride = 2;
   for (double offset_px : {2.0, -1.5}) {
-    ViewDepth vd;
-    vd.stride = kStride;
-    vd.depth = cv::Mat::zeros(ref.gray.rows / kStride, ref.gray.cols / kStride,
-                              CV_32F);
-    const cv::Mat& truth = scene.true_depths[reference];
-    for (int r = 0; r < vd.depth.rows; ++r)
-      for (int c = 0; c < vd.depth.cols; ++c)
-        if (ref.mask.at<uint8_t>(r * kStride, c * kStride))
-          vd.depth.at<float>(r, c) = truth.at<float>(r * kStride, c * kStride) *
-                                     static_cast<float>(1 + offset_px / focal);
+    ViewDepth vd =
+        OffsetTrueDepths(ref, scene.true_depths[reference], offset_px);
     const cv::Mat before = vd.depth.clone();
     DaisyMvsOptions off;
     off.ncc_window_radius = 0;
