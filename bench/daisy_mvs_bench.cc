@@ -283,7 +283,8 @@ int main(int argc, char** argv) {
                  "usage: daisy_mvs_bench SYNTH_FOLDER [--stride N] [--runs R] "
                  "[--radius PX] [--no-strict] [--ncc-radius PX] [--ncc-search "
                  "PX] [--ncc-margin PX] [--no-fill] [--no-hmask] "
-                 "[--shading-sigma S] [--refine-steps N] [--truth-check]\n");
+                 "[--shading-sigma S] [--refine-steps N] [--truth-check] "
+                 "[--store DIR]\n");
     return 2;
   }
   const fs::path folder = argv[1];
@@ -295,6 +296,9 @@ int main(int argc, char** argv) {
   bool strict = true;
   int radius = 0;  // 0: the paper's 15 px scaled to the image width
   bool truth_check = false, truth_only = false;
+  // Per-view depths are stored here and reused while current, so that the
+  // cross-view filter and fusion can be compared without matching again.
+  fs::path store_folder;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--stride") && i + 1 < argc)
       options.stride = std::atoi(argv[++i]);
@@ -334,6 +338,8 @@ int main(int argc, char** argv) {
       options.cross_view_ground_px = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--cross-view-views") && i + 1 < argc)
       options.cross_view_neighbours = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-view-angle") && i + 1 < argc)
+      options.cross_view_max_angle_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-average"))
       options.cross_view_average = false;
     else if (!std::strcmp(argv[i], "--ratio") && i + 1 < argc)
@@ -348,6 +354,8 @@ int main(int argc, char** argv) {
       truth_check = true;
     else if (!std::strcmp(argv[i], "--truth-only"))
       truth_only = true;
+    else if (!std::strcmp(argv[i], "--store") && i + 1 < argc)
+      store_folder = argv[++i];
   }
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
@@ -369,9 +377,12 @@ int main(int argc, char** argv) {
     }
     std::vector<double> seconds;
     DaisyMvsResult tolerant;
+    const ViewDepthStore store(store_folder);
+    DaisyMvsRun run;
+    if (!store_folder.empty()) run.store = &store;
     for (int r = 0; r < std::max(runs, 1); ++r) {
       const auto start = std::chrono::steady_clock::now();
-      tolerant = RunDaisyMvs(views, options);
+      tolerant = RunDaisyMvs(views, options, {}, run);
       seconds.push_back(std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - start)
                             .count());

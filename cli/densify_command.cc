@@ -242,9 +242,13 @@ void AddDensifyCommand(CLI::App& app) {
                   "Views whose depth maps confirm and average each view's (0 "
                   "= the views it was matched with)")
       ->capture_default_str();
+  cmd->add_option("--cross-view-angle", m.cross_view_max_angle_deg,
+                  "Largest angle (degrees, at the scene centre) between a "
+                  "view and those whose depth maps confirm and average it")
+      ->capture_default_str();
   cmd->add_flag("!--no-cross-view-average", m.cross_view_average,
-                "Keep each view's own depths instead of averaging them with "
-                "the agreeing depths of other views");
+                "Keep each view's own depths instead of the median of them "
+                "and the agreeing depths of other views");
   cmd->add_option(
          "--mask-misses", m.allowed_mask_misses,
          "Views whose mask a point may fall outside (0 = strict carving)")

@@ -432,7 +432,7 @@ DaisyMvsResult RunDaisyMvs(const std::vector<MvsView>& views,
         for (int j : SelectNeighbours(views, i, summary.sphere,
                                       options.cross_view_neighbours,
                                       options.min_triangulation_angle_deg,
-                                      options.max_triangulation_angle_deg))
+                                      options.cross_view_max_angle_deg))
           if (usable[j]) view_neighbours[i].push_back(j);
       }
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ento3d {
 namespace {
@@ -40,6 +41,17 @@ float InterpolateDepth(const ViewDepth& vd, const Eigen::Vector2d& xy,
                             fv * ((1 - fu) * d10 + fu * d11));
 }
 
+// The median of `values` (the mean of the middle two for an even count),
+// which it reorders: robust to an agreeing depth near the tolerance.
+double Median(std::vector<double>* values) {
+  std::vector<double>& v = *values;
+  const size_t half = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + half, v.end());
+  if (v.size() % 2 == 1) return v[half];
+  const double upper = v[half];
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + half));
+}
+
 }  // namespace
 
 CrossViewConsistencyStats FilterByCrossViewConsistency(
@@ -61,6 +73,7 @@ CrossViewConsistencyStats FilterByCrossViewConsistency(
     const Rigid3 world_from_cam = view.cam_from_world.Inverse();
     cv::Mat out = vd.depth.clone();
     cv::Mat confidence = vd.confidence.clone();
+    std::vector<double> agreeing;
     for (int r = 0; r < vd.depth.rows; ++r) {
       for (int c = 0; c < vd.depth.cols; ++c) {
         const float d = vd.depth.at<float>(r, c);
@@ -70,8 +83,8 @@ CrossViewConsistencyStats FilterByCrossViewConsistency(
             world_from_cam * (view.camera.RayFromPixel(Eigen::Vector2d(
                                   c * vd.stride + 0.5, r * vd.stride + 0.5)) *
                               d);
-        int agree = 0;
-        double sum = d;
+        // This view's depth and the agreeing ones, as depths of this view.
+        agreeing.assign(1, d);
         for (int j : candidates[i]) {
           const ViewDepth& other = input[j];
           if (other.depth.empty()) continue;
@@ -83,17 +96,17 @@ CrossViewConsistencyStats FilterByCrossViewConsistency(
           const float dj = InterpolateDepth(other, xy, tolerance);
           if (dj <= 0) continue;
           if (std::abs(dj - in_j.z()) > tolerance) continue;
-          ++agree;
           // The other view's point, expressed as a depth of this view: its
           // ray through this pixel, scaled by the depth ratio.
-          sum += d * (dj / in_j.z());
+          agreeing.push_back(d * (dj / in_j.z()));
         }
+        const int agree = static_cast<int>(agreeing.size()) - 1;
         if (agree < options.cross_view_min_views) {
           out.at<float>(r, c) = 0.0f;
           confidence.at<float>(r, c) = 0.0f;
           ++removed;
         } else if (options.cross_view_average) {
-          out.at<float>(r, c) = static_cast<float>(sum / (agree + 1));
+          out.at<float>(r, c) = static_cast<float>(Median(&agreeing));
         }
       }
     }

@@ -1,11 +1,12 @@
 // Cross-view consistency of depth maps (beyond the paper's per-pair test):
 // each depth of a view is compared with the depth maps of other views where
 // its point projects (interpolated between their pixels on one surface).
-// The agreeing depths are averaged, in the reference view's depth: each
-// view's map is matched from only a few pairs, and the average over a dozen
-// views is what lowers the noise. Optionally a depth without enough agreeing
-// views is removed, which also removes silhouette fattening and the
-// repeated-texture matches that a single reference's pairs agree on by chance.
+// The agreeing depths are averaged (their median, in the reference view's
+// depth): each view's map is matched from only a few pairs, and the average
+// over a few dozen views is what lowers the noise. Optionally a depth without
+// enough agreeing views is removed, which also removes silhouette fattening and
+// the repeated-texture matches that a single reference's pairs agree on by
+// chance.
 #pragma once
 
 #include <vector>

@@ -28,9 +28,14 @@ struct Scene {
   std::vector<std::vector<int>> candidates = {{1}, {0}};
 };
 
-Scene MakeScene(int stride) {
+// `count` views, view i at x = i, each checked against all the others.
+Scene MakeScene(int stride, int count = 2) {
   Scene scene;
-  for (int i = 0; i < 2; ++i) {
+  scene.candidates.assign(count, {});
+  for (int i = 0; i < count; ++i)
+    for (int j = 0; j < count; ++j)
+      if (j != i) scene.candidates[i].push_back(j);
+  for (int i = 0; i < count; ++i) {
     MvsView view;
     view.camera =
         Camera::FromFocalLength(CameraModelId::kPinhole, kFocal, kSize, kSize);
@@ -85,6 +90,28 @@ TEST(CrossViewConsistency, AgreeingDepthsAreAveragedOnASlantedPlane) {
                                footprint);
     EXPECT_LT(worst, 0.01) << "stride " << stride;
   }
+}
+
+TEST(CrossViewConsistency, TheMedianIgnoresAnAgreeingDepthNearTheTolerance) {
+  Scene scene = MakeScene(1, 3);
+  const int r = 30, c = 60;
+  const double truth = scene.depths[0].depth.at<float>(r, c);
+  const double footprint = truth / kFocal;
+  // View 1 is 1.5 ground px behind everywhere: within the 2 px tolerance.
+  scene.depths[1].depth *= 1.0 + 1.5 / kFocal;
+  DaisyMvsOptions options;
+  options.cross_view_ground_px = 2.0;
+  FilterByCrossViewConsistency(scene.views, scene.candidates, options,
+                               &scene.depths);
+  // The median of the truth, truth + 1.5 and the truth (view 2); the mean
+  // would be half a ground pixel behind.
+  EXPECT_NEAR(scene.depths[0].depth.at<float>(r, c), truth, 0.02 * footprint);
+  // And view 1's own depth goes back to the plane, the two others' (to
+  // within what the depth ratio misses: its point, 1.5 px behind, projects
+  // into the others beside the pixel of its true point on the slant).
+  const double in_1 = PlaneDepth(scene.views[1], 50.5, 30.5);
+  EXPECT_NEAR(scene.depths[1].depth.at<float>(30, 50), in_1,
+              0.05 * in_1 / kFocal);
 }
 
 TEST(CrossViewConsistency, ADisagreeingDepthIsRemovedOrKept) {

@@ -134,6 +134,12 @@ bool DaisyMvsOptions::Check(std::string* error) const {
   }
   if (!(cross_view_ground_px > 0))
     return fail("cross_view_ground_px: must be > 0");
+  if (!(cross_view_max_angle_deg > min_triangulation_angle_deg &&
+        cross_view_max_angle_deg <= 180)) {
+    return fail(StrCat("cross_view_max_angle_deg = ", cross_view_max_angle_deg,
+                       ". Violated constraint: min_triangulation_angle_deg < "
+                       "cross_view_max_angle_deg <= 180"));
+  }
   if (mask_dilation_px < 0 || allowed_mask_misses < 0)
     return fail("mask_dilation_px/allowed_mask_misses: must be >= 0");
   if (!(descriptor_cache_gb > 0))

@@ -160,21 +160,29 @@ struct DaisyMvsOptions {
   int min_consistent_pairs = 2;
 
   // Cross-view consistency and averaging (depth_consistency.h): the depth
-  // maps of cross_view_neighbours views (0: the views matched with) are
-  // read where each depth's point projects (interpolated), those within
-  // cross_view_ground_px ground pixels agree, and a depth is averaged with
-  // the agreeing ones when cross_view_average is set; it is removed when
-  // fewer than cross_view_min_views agree (0 = never).
-  // Averaging alone, with 12 views and 3 px, brought the median accuracy on
-  // the synthetic specimen at 1600 px (daisy_mvs_bench, stride 2) from 0.627
-  // to 0.474 ground px (nearest-pixel look-ups, 2 px, the 4 matched views:
-  // 0.560), completeness at 2 px 0.920 to 0.915, F 0.894 to 0.906.
-  // Removal stays off: at 1 ground pixel it removed a third of the depths
-  // for a 0.2 px gain in median accuracy.
+  // maps of cross_view_neighbours views (0: the views matched with), seeing
+  // the scene centre at most cross_view_max_angle_deg from the reference,
+  // are read where each depth's point projects (interpolated), those within
+  // cross_view_ground_px ground pixels agree, and a depth is replaced by the
+  // median of itself and the agreeing ones when cross_view_average is set;
+  // it is removed when fewer than cross_view_min_views agree (0 = never).
+  // Each view's map comes from only 4 pairs, and on a 3 x 20 ring no more
+  // than 12 views lie within the matching's 50 degrees (asking for 20 or 30
+  // changed nothing): wider angles average over more views. The synthetic
+  // specimen at 1600 px (daisy_mvs_bench, stride 2, the same stored maps),
+  // median accuracy in ground px / completeness at 2 ground px: 12 views within
+  // 50 degrees, 3 px, mean 0.548 / 0.902; 20 within 70: 0.510 / 0.902; 30
+  // within 90: 0.489 / 0.902 (40 within 120: 0.493; all 59: 0.502, wings
+  // worse); the median instead of the mean 0.478 / 0.902 (3.5 px 0.462 / 0.901,
+  // 4 px 0.452 / 0.900: completeness falls as the tolerance widens). Removal
+  // stays off: requiring 1 confirming view (30 within 90 degrees, mean) took
+  // completeness at 2 ground px from 0.902 to 0.852 (wings 0.81) for 0.489 to
+  // 0.464 in accuracy.
   int cross_view_min_views = 0;
   double cross_view_ground_px = 3.0;
   bool cross_view_average = true;
-  int cross_view_neighbours = 12;
+  int cross_view_neighbours = 30;
+  double cross_view_max_angle_deg = 90.0;
 
   // Masks are dilated by this many pixels before matching and filtering, so
   // that thin parts at a mask's edge survive.
