@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 #include <numeric>
 #include <tuple>
 
@@ -66,23 +67,38 @@ PointCloud MeshAsCloud(const TriangleMesh& mesh) {
   return cloud;
 }
 
-// The web version: decimated until its GLB fits the budget; colours follow
-// the nearest full-resolution vertex.
-TriangleMesh WebMesh(const TriangleMesh& mesh, size_t budget,
+}  // namespace
+
+TriangleMesh WebMesh(const TriangleMesh& mesh, size_t budget_bytes,
                      MeshSimplifySummary* summary) {
-  TriangleMesh web = mesh;
-  size_t target = WebFaceBudget(mesh, budget);
-  if (target >= mesh.faces.size()) return web;
-  MeshSimplifyOptions options;
-  options.target_faces = target;
-  web = SimplifyMesh(mesh, options, summary, "the web mesh");
+  size_t target = WebFaceBudget(mesh, budget_bytes);
+  if (target >= mesh.faces.size()) return mesh;
+  const bool colors = mesh.colors.size() == mesh.vertices.size();
+  TriangleMesh web;
+  // The face budget assumes decimation keeps the vertex/face ratio. Where
+  // it does not (components it cannot collapse, two-sided sheets) the GLB
+  // overshoots: decimate again to a target scaled down by the overshoot.
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    MeshSimplifyOptions options;
+    options.target_faces = std::max<size_t>(target, 1);
+    web = SimplifyMesh(mesh, options, summary, "the web mesh");
+    const size_t bytes =
+        GlbSizeBytes(web.vertices.size(), web.faces.size(), true, colors);
+    if (bytes <= budget_bytes) break;
+    const double fixed = double(GlbSizeBytes(0, 0, true, colors));
+    target = static_cast<size_t>(0.97 * double(web.faces.size()) *
+                                 (double(budget_bytes) - fixed) /
+                                 (double(bytes) - fixed));
+  }
   web.normals = ComputeVertexNormals(web);
-  if (mesh.colors.size() == mesh.vertices.size()) {
+  if (colors) {
     VertexColourSummary ignored;
     ColourFromCloud(MeshAsCloud(mesh), &web, &ignored);
   }
   return web;
 }
+
+namespace {
 
 json SummaryJson(const MeshPipelineSummary& s) {
   return {{"cleanup",
@@ -268,6 +284,10 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
     WriteGlb(glb, web, StrCat("ento3d ", ENTO3D_VERSION));
     s.web_faces = web.faces.size();
     s.web_bytes = fs::file_size(glb);
+    if (s.web_bytes > options.web_budget_bytes)
+      std::cerr << "warning: " << glb.string() << " is " << s.web_bytes
+                << " bytes, over the budget of " << options.web_budget_bytes
+                << ": the mesh could not be decimated further\n";
     s.written.push_back(glb);
   }
   s.seconds = Since(start);

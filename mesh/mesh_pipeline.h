@@ -75,4 +75,12 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
 // Face count whose GLB fits `budget_bytes` for a mesh like `mesh`.
 size_t WebFaceBudget(const TriangleMesh& mesh, size_t budget_bytes);
 
+// The web version of `mesh`: decimated (with its colours, which follow the
+// nearest full-resolution vertex) until its GLB fits `budget_bytes`, trying
+// again with fewer faces where decimation changed the vertex/face ratio;
+// `mesh` itself when it fits. The caller checks the size: a mesh that
+// cannot be decimated far enough comes back over the budget.
+TriangleMesh WebMesh(const TriangleMesh& mesh, size_t budget_bytes,
+                     MeshSimplifySummary* summary);
+
 }  // namespace ento3d

@@ -74,6 +74,53 @@ TEST(Pipeline, WritesEveryFileWithProvenance) {
   EXPECT_NEAR(SignedVolume(ply), volume, 0.02 * volume);
 }
 
+// A fine grid, which decimation coarsens, and `islands` lone triangles,
+// which it cannot: their vertices weigh more and more in the web mesh.
+TriangleMesh GridWithIslands(int n, int islands) {
+  TriangleMesh mesh;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      mesh.vertices.emplace_back(x * 0.1f, y * 0.1f, 0.0f);
+  for (int y = 0; y + 1 < n; ++y) {
+    for (int x = 0; x + 1 < n; ++x) {
+      const int i = y * n + x;
+      mesh.faces.emplace_back(i, i + 1, i + n + 1);
+      mesh.faces.emplace_back(i, i + n + 1, i + n);
+    }
+  }
+  for (int k = 0; k < islands; ++k) {
+    const int i = static_cast<int>(mesh.vertices.size());
+    const float x = (k % 50) * 0.3f, y = (k / 50) * 0.3f;
+    mesh.vertices.emplace_back(x, y, 5.0f);
+    mesh.vertices.emplace_back(x + 0.1f, y, 5.0f);
+    mesh.vertices.emplace_back(x, y + 0.1f, 5.0f);
+    mesh.faces.emplace_back(i, i + 1, i + 2);
+  }
+  mesh.colors.assign(mesh.vertices.size(), Vector3ub(90, 60, 30));
+  return mesh;
+}
+
+TEST(Pipeline, TheWebMeshFitsItsBudgetWhenDecimationChangesTheVertexRatio) {
+  const TriangleMesh mesh = GridWithIslands(60, 500);
+  const size_t budget =
+      GlbSizeBytes(mesh.vertices.size(), mesh.faces.size(), true, true) / 4;
+  // One decimation to the face count the full mesh's ratio predicts
+  // overshoots: the islands keep their three vertices per face.
+  MeshSimplifyOptions once;
+  once.target_faces = WebFaceBudget(mesh, budget);
+  MeshSimplifySummary summary;
+  const TriangleMesh first = SimplifyMesh(mesh, once, &summary);
+  EXPECT_GT(GlbSizeBytes(first.vertices.size(), first.faces.size(), true, true),
+            budget);
+  const TriangleMesh web = WebMesh(mesh, budget, &summary);
+  const auto dir = testing::FreshTempDir("mesh_web_budget");
+  WriteGlb(dir / "web.glb", web);
+  EXPECT_LE(std::filesystem::file_size(dir / "web.glb"), budget);
+  // Not decimated much further than needed.
+  EXPECT_GT(std::filesystem::file_size(dir / "web.glb"), budget * 8 / 10);
+  EXPECT_EQ(web.colors.size(), web.vertices.size());
+}
+
 TEST(Pipeline, BadInputLeavesNoFiles) {
   const auto dir = testing::FreshTempDir("mesh_pipeline_bad");
   MeshInputs inputs;
