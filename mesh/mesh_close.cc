@@ -56,19 +56,21 @@ enum RegionKind : char {
   kFold = 2,      // on a region folded inside out: turned around
 };
 
-// Per face, a RegionKind: regions of `outside` faces connected to a border
-// edge are membranes where enough of their vertices were seen from behind,
-// and folds where almost all were.
+// Per face, a RegionKind. Regions are connected `outside` faces. Those
+// connected to a border edge are membranes where enough of their vertices
+// were seen from behind, and folds where almost all were. The others are
+// folds where almost all were: a part turned inside out within a closed
+// stretch of surface (an antenna joined to the head through a fold, its tip
+// closed by the hole filling) has no border to be found from.
 std::vector<char> Membranes(const SurfaceMesh& sm,
                             const std::vector<char>& outside,
                             const std::set<Point3>& seen_from_behind) {
   constexpr double kMinBehindFraction = 0.25;
   std::vector<char> membrane(sm.num_faces(), kSurface);
   std::vector<char> visited(sm.num_faces(), 0);
-  for (Halfedge b : sm.halfedges()) {
-    if (!sm.is_border(b)) continue;
-    const Face seed = sm.face(sm.opposite(b));
-    if (!outside[seed.idx()] || visited[seed.idx()]) continue;
+  // Grows the region of `seed` and returns its kind (from its vertices'
+  // share seen from behind), or kSurface.
+  auto classify = [&](Face seed, bool on_border) {
     std::vector<Face> region = {seed}, stack = {seed};
     visited[seed.idx()] = 1;
     while (!stack.empty()) {
@@ -91,11 +93,22 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
     size_t behind = 0;
     for (Vertex v : vertices) behind += seen_from_behind.count(sm.point(v));
     const double fraction = double(behind) / vertices.size();
-    if (fraction < kMinBehindFraction) continue;
     // Seen almost only from behind: a fold turned the part inside out.
-    const char kind = fraction > 1.0 - kMinBehindFraction ? kFold : kMembrane;
-    for (Face f : region) membrane[f.idx()] = kind;
+    char kind = kSurface;
+    if (fraction > 1.0 - kMinBehindFraction)
+      kind = kFold;
+    else if (on_border && fraction >= kMinBehindFraction)
+      kind = kMembrane;
+    if (kind != kSurface)
+      for (Face f : region) membrane[f.idx()] = kind;
+  };
+  for (Halfedge b : sm.halfedges()) {
+    if (!sm.is_border(b)) continue;
+    const Face seed = sm.face(sm.opposite(b));
+    if (outside[seed.idx()] && !visited[seed.idx()]) classify(seed, true);
   }
+  for (Face f : sm.faces())
+    if (outside[f.idx()] && !visited[f.idx()]) classify(f, false);
   return membrane;
 }
 

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "core/error.h"
 #include "core/mesh_topology.h"
+#include "mesh/internal/mesh_close.h"
 #include "mesh/mesh_measure.h"
 #include "mesh/mesh_simplify.h"
 #include "mesh/test_shapes.h"
@@ -278,6 +281,53 @@ TEST(MeshRepair, FoldedTubeIsTurnedOutward) {
   EXPECT_GT(sides(out).plate_up, 0.0) << summary.Report();
   EXPECT_GT(sides(out).tube_out, 0.0) << summary.Report();
   EXPECT_TRUE(summary.manifold);
+}
+
+// A closed part turned inside out has no border to find it from (an
+// antenna joined to the head through a fold, its tip closed by the hole
+// filling): a sphere of radius 1 with its faces pointing at its centre, seen
+// from outside, beside an open sheet (so the surface is not closed).
+TEST(MeshClose, FoldWithoutABorderIsTurnedOutward) {
+  const TriangleMesh sphere = testing::IcoSphere(3);
+  TriangleMesh mesh = sphere;
+  for (Eigen::Vector3i& f : mesh.faces) std::swap(f[1], f[2]);
+  // The sheet: 2 x 2 in the plane x = 3, facing the sphere (-x), so that
+  // the sphere's rays that meet it meet its front.
+  constexpr int kN = 11;
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i)
+      mesh.vertices.emplace_back(3.0f, -1.0f + 2.0f * j / (kN - 1),
+                                 -1.0f + 2.0f * i / (kN - 1));
+  for (int j = 0; j + 1 < kN; ++j) {
+    for (int i = 0; i + 1 < kN; ++i) {
+      const int a = base + j * kN + i;
+      mesh.faces.emplace_back(a, a + 1, a + kN + 1);
+      mesh.faces.emplace_back(a, a + kN + 1, a + kN);
+    }
+  }
+  std::set<internal::Point3> behind;
+  for (const Eigen::Vector3f& v : sphere.vertices)
+    behind.insert(internal::Point3(v.x(), v.y(), v.z()));
+  internal::SurfaceMesh sm = internal::ToSurfaceMesh(mesh);
+  internal::CloseStats stats;
+  internal::CloseSurface(behind, /*max_hole_mm=*/0.0, &sm, &stats);
+  EXPECT_EQ(stats.fold_faces, sphere.faces.size());
+  EXPECT_EQ(stats.membrane_faces, 0u);
+  // The sphere's faces now point outward; the sheet is as it was.
+  const TriangleMesh out = internal::FromSurfaceMesh(sm);
+  ASSERT_EQ(out.faces.size(), mesh.faces.size());
+  double sphere_volume = 0.0, sheet_x = 0.0;
+  for (const Eigen::Vector3i& f : out.faces) {
+    const Eigen::Vector3f &a = out.vertices[f[0]], &b = out.vertices[f[1]],
+                          &c = out.vertices[f[2]];
+    if (a.x() > 2.5f)
+      sheet_x += (b - a).cross(c - a).x();
+    else
+      sphere_volume += a.dot(b.cross(c)) / 6.0;
+  }
+  EXPECT_NEAR(sphere_volume, SignedVolume(sphere), 1e-5);
+  EXPECT_LT(sheet_x, 0.0);
 }
 
 TEST(MeshRepair, DetectsAndRemovesSelfIntersections) {
