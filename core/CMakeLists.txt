@@ -11,6 +11,7 @@ add_library(ento3d_core
   mesh_topology.cc
   ply_io.cc
   point_cloud.cc
+  principal_axes.cc
   progress.cc
   reconstruction.cc
   rig_config_io.cc
@@ -26,6 +27,7 @@ target_link_libraries(ento3d_core
   PRIVATE yaml-cpp)
 
 foreach(name atomic_file camera_models progress reconstruction rig_config
-             rig_model rigid3 ply_io image_io point_cloud subprocess mesh_topology)
+             rig_model rigid3 ply_io image_io point_cloud principal_axes subprocess
+             mesh_topology)
   ento3d_add_test(core ${name} SOURCES ${name}_test.cc LIBS ento3d_core)
 endforeach()

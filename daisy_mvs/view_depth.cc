@@ -5,10 +5,10 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "core/camera.h"
+#include "core/principal_axes.h"
 
 namespace ento3d {
 
@@ -75,17 +75,11 @@ Eigen::Vector3d PlaneFitNormal(
          x <= std::min(depth.cols - 1, c + radius); ++x)
       if (depth.at<float>(y, x) > 0) points.push_back(point(y, x));
   if (points.size() < 3) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& p : points)
-    scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
-  const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+  const PrincipalAxes pca = ComputePrincipalAxes(points);
   // Collinear points (a one-sample-wide streak) define no plane.
-  if (!(eigenvalues(1) > 1e-6 * eigenvalues(2))) return Eigen::Vector3d::Zero();
-  return solver.eigenvectors().col(0);
+  if (!(pca.eigenvalues(1) > 1e-6 * pca.eigenvalues(2)))
+    return Eigen::Vector3d::Zero();
+  return pca.axes.col(0);
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+
+#include "core/principal_axes.h"
 
 namespace ento3d::internal {
 namespace {
@@ -27,16 +28,11 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 bool ProjectOntoJet(const Eigen::Vector3d& query,
                     const std::vector<Eigen::Vector3d>& neighbours,
                     Eigen::Vector3d* projected) {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : neighbours) centre += q;
-  centre /= static_cast<double>(neighbours.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& q : neighbours)
-    scatter += (q - centre) * (q - centre).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter);
-  const Eigen::Matrix3d axes = pca.eigenvectors();  // columns: n, e1, e2
+  const PrincipalAxes pca = ComputePrincipalAxes(neighbours);
+  const Eigen::Vector3d& centre = pca.centroid;
+  const Eigen::Matrix3d& axes = pca.axes;  // columns: n, e1, e2
   // Coordinates scaled by the neighbourhood's extent, for conditioning.
-  const double scale = std::sqrt(pca.eigenvalues()(2) / neighbours.size());
+  const double scale = std::sqrt(pca.eigenvalues(2) / neighbours.size());
   if (!(scale > 0.0)) return false;
   auto basis = [&](const Eigen::Vector3d& p, double* h) {
     const Eigen::Vector3d local = axes.transpose() * (p - centre) / scale;
