@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "colmap_bridge/reconstruction_ply.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "sfm/exif_focal.h"
 #include "sfm/sequence_sfm.h"
 
 namespace fs = std::filesystem;
@@ -25,7 +27,7 @@ struct SfmCommandOptions {
   std::string images;   // folder of the sequence's images
   std::string out;      // output folder
   std::string camera;   // COLMAP model folder whose first camera starts
-  double focal_px = 0;  // starting focal length (0: guess or --camera)
+  double focal_px = 0;  // starting focal length (0: EXIF, a guess or --camera)
   std::string detector = "sift";
   bool text = false;  // text models instead of binary
   bool fix_intrinsics = false;
@@ -62,11 +64,31 @@ void RunSfm(SfmCommandOptions options) {
     Require<FormatError>(!model.cameras().empty(), "model ", options.camera,
                          " has no camera");
     camera = std::make_unique<Camera>(model.cameras().begin()->second);
-  } else if (options.focal_px > 0) {
+  } else {
     const cv::Mat first = ReadImage(images.front(), ImageReadMode::kGray);
-    camera = std::make_unique<Camera>(
-        Camera::FromFocalLength(CameraModelId::kSimpleRadial, options.focal_px,
-                                first.cols, first.rows));
+    double focal_px = options.focal_px;
+    if (focal_px <= 0) {
+      // The camera's own record before a guess from the image size.
+      const std::optional<ExifFocal> exif =
+          ReadExifFocal(images.front(), first.cols, first.rows);
+      if (exif) {
+        focal_px = exif->focal_px;
+        std::fprintf(stderr,
+                     "sfm: starting focal length %.1f px from the EXIF of %s "
+                     "(%s, %.2f mm)\n",
+                     focal_px, images.front().filename().c_str(),
+                     exif->source.c_str(), exif->focal_mm);
+      } else {
+        std::fprintf(stderr,
+                     "sfm: %s states no focal length (EXIF); starting from "
+                     "%.1f x the larger image side\n",
+                     images.front().filename().c_str(),
+                     options.sfm.focal_guess_factor);
+      }
+    }
+    if (focal_px > 0)
+      camera = std::make_unique<Camera>(Camera::FromFocalLength(
+          CameraModelId::kSimpleRadial, focal_px, first.cols, first.rows));
   }
   const SequenceSfmSummary summary =
       RunSequenceSfm(images, folder, camera.get(), options.sfm);
@@ -130,8 +152,8 @@ void AddSfmCommand(CLI::App& app) {
                   "COLMAP model folder whose first camera gives the starting "
                   "intrinsics (e.g. from `ento3d import middlebury`)");
   cmd->add_option("--focal", options->focal_px,
-                  "Starting focal length in pixels (default: 1.2 x the "
-                  "larger image side)");
+                  "Starting focal length in pixels (default: from the first "
+                  "image's EXIF, else 1.2 x the larger image side)");
   cmd->add_flag("--fix-intrinsics", options->fix_intrinsics,
                 "Hold focal length and distortion instead of refining them");
   cmd->add_option("--detector", options->detector,

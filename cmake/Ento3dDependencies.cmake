@@ -13,5 +13,6 @@ find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPHOTO2 REQUIRED IMPORTED_TARGET libgphoto2)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+pkg_check_modules(EXIF REQUIRED IMPORTED_TARGET libexif)
 # CGAL and PCL are found in mesh/ only: they are heavy and no other module may
 # include them.

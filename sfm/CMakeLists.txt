@@ -15,11 +15,14 @@ add_library(ento3d_sfm
   key_images.cc
   pair_selection.cc
   sequence_sfm.cc
+  exif_focal.cc
 )
 target_link_libraries(ento3d_sfm PUBLIC ento3d_core PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 # Features, tracking and geometry of the uncalibrated SfM.
 target_link_libraries(ento3d_sfm PUBLIC opencv_imgproc opencv_features2d
                       PRIVATE opencv_calib3d opencv_objdetect opencv_video)
+# Starting intrinsics from the images' EXIF.
+target_link_libraries(ento3d_sfm PRIVATE PkgConfig::EXIF)
 
 ento3d_add_test(sfm rig_bundle_adjustment SOURCES rig_bundle_adjustment_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
@@ -33,3 +36,6 @@ ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm rig_refinement_rounds SOURCES rig_refinement_rounds_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm nlohmann_json::nlohmann_json)
+# Writes the EXIF of its test images with libexif.
+ento3d_add_test(sfm exif_focal SOURCES exif_focal_test.cc
+                LIBS ento3d_sfm PkgConfig::EXIF opencv_imgcodecs)
