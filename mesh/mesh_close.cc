@@ -68,8 +68,8 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
   constexpr double kMinBehindFraction = 0.25;
   std::vector<char> membrane(sm.num_faces(), kSurface);
   std::vector<char> visited(sm.num_faces(), 0);
-  // Grows the region of `seed` and returns its kind (from its vertices'
-  // share seen from behind), or kSurface.
+  // Grows the region of `seed` and marks its faces with its kind, from its
+  // vertices' share seen from behind (surface faces stay unmarked).
   auto classify = [&](Face seed, bool on_border) {
     std::vector<Face> region = {seed}, stack = {seed};
     visited[seed.idx()] = 1;
