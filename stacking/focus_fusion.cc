@@ -75,6 +75,31 @@ void CheckSlice(const cv::Mat& image, const cv::Mat& valid, cv::Size size,
           " is not CV_8U of the image's size");
 }
 
+// Where the filtered index kept a pixel's own sharpest slice and both its
+// neighbours were measured: the peak of the parabola through the log focus
+// of the three (a Gaussian focus curve), within half a slice of it.
+void AddSubSlicePeak(const cv::Mat& raw_index, const cv::Mat& filtered_index,
+                     const cv::Mat& best_focus, const cv::Mat& focus_before,
+                     const cv::Mat& focus_after, cv::Mat* slice_map) {
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < slice_map->rows; ++y) {
+    const uchar* raw = raw_index.ptr<uchar>(y);
+    const uchar* filtered = filtered_index.ptr<uchar>(y);
+    const float* centre = best_focus.ptr<float>(y);
+    const float* before = focus_before.ptr<float>(y);
+    const float* after = focus_after.ptr<float>(y);
+    float* map = slice_map->ptr<float>(y);
+    for (int x = 0; x < slice_map->cols; ++x) {
+      if (raw[x] != filtered[x] || before[x] <= 0 || after[x] <= 0) continue;
+      const float l0 = std::log(before[x]), l1 = std::log(centre[x]),
+                  l2 = std::log(after[x]);
+      const float curvature = l0 - 2.0f * l1 + l2;
+      if (curvature >= -1e-6f) continue;  // no peak (flat or rising)
+      map[x] += std::clamp(0.5f * (l0 - l2) / curvature, -0.5f, 0.5f);
+    }
+  }
+}
+
 }  // namespace
 
 bool FusionOptions::Check(std::string* error) const {
@@ -179,6 +204,14 @@ FusionResult FuseStack(const SliceSource& source,
   // Pass 1: the sharpest slice per pixel.
   cv::Mat best_focus(size, CV_32F, cv::Scalar(0));
   cv::Mat best_index(size, CV_8U, cv::Scalar(source.reference));
+  // The focus of the slices either side of the sharpest one (-1: none), for
+  // the sub-slice peak, and that of the previous slice.
+  cv::Mat focus_before, focus_after, previous_focus;
+  if (options.sub_slice_peak) {
+    focus_before.create(size, CV_32F);
+    focus_before.setTo(-1);
+    focus_after = focus_before.clone();
+  }
   std::vector<double> noise;
   cv::Mat image, valid, gray, focus;
   bool suppress_halos = options.background_distance > 0;
@@ -222,14 +255,26 @@ FusionResult FuseStack(const SliceSource& source,
       float* best_d = suppress_halos ? best_distance.ptr<float>(y) : nullptr;
       float* best = best_focus.ptr<float>(y);
       uchar* index = best_index.ptr<uchar>(y);
+      const bool peak = options.sub_slice_peak;
+      const float* previous =
+          peak && k > 0 ? previous_focus.ptr<float>(y) : nullptr;
+      float* before = peak ? focus_before.ptr<float>(y) : nullptr;
+      float* after = peak ? focus_after.ptr<float>(y) : nullptr;
       for (int x = 0; x < size.width; ++x) {
         if ((v == nullptr || v[x]) && f[x] > best[x]) {
           best[x] = f[x];
           index[x] = static_cast<uchar>(k);
           if (d != nullptr) best_d[x] = d[x];
+          if (peak) {
+            before[x] = previous != nullptr ? previous[x] : -1.0f;
+            after[x] = -1.0f;
+          }
+        } else if (peak && k > 0 && index[x] == k - 1) {
+          after[x] = f[x];
         }
       }
     }
+    if (options.sub_slice_peak) std::swap(previous_focus, focus);
   }
   std::nth_element(noise.begin(), noise.begin() + noise.size() / 2,
                    noise.end());
@@ -239,11 +284,16 @@ FusionResult FuseStack(const SliceSource& source,
       FocusNoiseFloor(std::max(result.noise_sigma, 0.3), options.focus);
   result.focus_ratio = best_focus / floor;
 
+  cv::Mat raw_index = options.sub_slice_peak ? best_index.clone() : cv::Mat();
   if (options.median_size > 1) {
     cv::medianBlur(best_index, best_index, options.median_size);
   }
   cv::Mat index_float;
   best_index.convertTo(index_float, CV_32F);
+  if (options.sub_slice_peak) {
+    AddSubSlicePeak(raw_index, best_index, best_focus, focus_before,
+                    focus_after, &index_float);
+  }
   cv::Mat confidence;
   cv::subtract(result.focus_ratio, options.confidence_ratio, confidence);
   confidence =

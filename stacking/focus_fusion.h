@@ -28,6 +28,11 @@ struct FusionOptions {
   FocusMeasureOptions focus = {/*presmooth_sigma=*/0.5, /*window_sigma=*/2.0};
   // Side of the median filter applied to the best-slice index (odd; 1 off).
   int median_size = 3;
+  // Refine the sharpest slice to a fraction of a rail step: the peak of a
+  // parabola through the log focus of it and its two neighbours (a Gaussian
+  // focus curve), so that the map, and the blend around it, follows the
+  // depth between the steps instead of in steps.
+  bool sub_slice_peak = true;
   // Focus below this multiple of the noise floor is no evidence of a sharp
   // slice; such pixels take the slice of confident pixels around them.
   double confidence_ratio = 4.0;

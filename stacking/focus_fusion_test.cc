@@ -87,6 +87,34 @@ TEST(FocusFusion, IndexMapMatchesTheSliceInFocus) {
   EXPECT_GT(static_cast<double>(close) / counted, 0.9);
 }
 
+TEST(FocusFusion, SubSlicePeakFollowsTheDepthBetweenTheSlices) {
+  // The synthetic scene is a tilted plane: its slice in focus changes
+  // continuously across the frame, which whole slices follow in steps.
+  const SyntheticStack stack = MakeSyntheticStack(SyntheticStackOptions());
+  auto mean_error = [&](bool sub_slice) {
+    StackViewOptions options;
+    options.fusion.sub_slice_peak = sub_slice;
+    const StackViewResult result = StackSlices(
+        static_cast<int>(stack.slices.size()),
+        [&](int k) { return stack.slices[k].clone(); }, options);
+    const cv::Mat& map = result.fusion.slice_map;
+    double sum = 0;
+    int counted = 0;
+    for (int y = 12; y < map.rows - 12; ++y) {
+      for (int x = 12; x < map.cols - 12; ++x) {
+        sum +=
+            std::abs(map.at<float>(y, x) - stack.focus_slice.at<float>(y, x));
+        ++counted;
+      }
+    }
+    return sum / counted;
+  };
+  const double whole = mean_error(false), sub = mean_error(true);
+  std::printf("mean |map - slice in focus|: %.3f slices (%.3f whole slices)\n",
+              sub, whole);
+  EXPECT_LT(sub, 0.8 * whole);
+}
+
 TEST(FocusFusion, RereadingSlicesGivesTheSameResultAsCachingThem) {
   const SyntheticStack stack = MakeSyntheticStack(SyntheticStackOptions());
   const StackViewResult cached = Stack(stack, true);

@@ -1,6 +1,7 @@
 #include "stacking/stack_view.h"
 
 #include <chrono>
+#include <exception>
 
 #include <opencv2/imgproc.hpp>
 
@@ -94,21 +95,16 @@ StackViewResult StackSlices(int count, const SliceLoader& loader,
   result.reference_slice = options.reference_slice;
 
   // First pass over the files: sizes, small copies for alignment and gain.
+  // The loader is called from several threads at once after slice 0.
   Clock::time_point t = Clock::now();
   std::vector<cv::Mat> cache(options.cache_slices ? count : 0);
   std::vector<cv::Mat> grays(count), colours(count);
   const bool estimate = options.align_slices && !fixed_transforms;
   double gain_scale = 1, align_scale = 1;
-  cv::Mat gray;
-  for (int k = 0; k < count; ++k) {
-    cv::Mat image = loader(k);
-    if (k == 0) {
-      result.size = image.size();
-      gain_scale = std::min(1.0, kGainImageWidth / image.cols);
-      align_scale = AlignmentScale(image.cols, options.align);
-    }
+  auto keep_slice = [&](int k, cv::Mat image) {
     CheckSliceSize(image, result.size, k);
     if (estimate) {
+      cv::Mat gray;
       cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
       cv::resize(gray, grays[k], cv::Size(), align_scale, align_scale,
                  cv::INTER_AREA);
@@ -117,7 +113,32 @@ StackViewResult StackSlices(int count, const SliceLoader& loader,
       colours[k] = SmallColour(image, gain_scale);
     }
     if (options.cache_slices) cache[k] = std::move(image);
+  };
+  {
+    // Slice 0 gives the frame's size; the others are decoded in parallel
+    // (decoding one PNG is single-threaded and most of the reading time).
+    cv::Mat first = loader(0);
+    result.size = first.size();
+    gain_scale = std::min(1.0, kGainImageWidth / first.cols);
+    align_scale = AlignmentScale(first.cols, options.align);
+    keep_slice(0, std::move(first));
   }
+  // The first failing slice's error, as a sequential read would report.
+  std::exception_ptr failure;
+  int failed_slice = count;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 1; k < count; ++k) {
+    try {
+      keep_slice(k, loader(k));
+    } catch (...) {
+#pragma omp critical(stack_read_failure)
+      if (k < failed_slice) {
+        failed_slice = k;
+        failure = std::current_exception();
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
   result.read_seconds = SecondsSince(t);
 
   t = Clock::now();

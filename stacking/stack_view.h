@@ -50,7 +50,8 @@ struct StackViewResult {
   std::vector<std::string> warnings;
 };
 
-// Returns slice k as 8-bit BGR; throws for an unreadable slice.
+// Returns slice k as 8-bit BGR; throws for an unreadable slice. Called for
+// slice 0 first, then for the others from several threads at once.
 using SliceLoader = std::function<cv::Mat(int slice)>;
 
 // Grey slices at `scale` of full resolution, for AlignStackSlices; `size`
