@@ -18,9 +18,12 @@ target_link_libraries(mesh_quality_bench PRIVATE ento3d_mesh ento3d_synth OpenMP
 # parameters the adjustment estimates.
 add_executable(refine_bench refine_bench.cc ${PROJECT_SOURCE_DIR}/sfm/synthetic_tracks.cc)
 target_link_libraries(refine_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3d_synth)
-add_executable(usfm_bench usfm_bench.cc)
+add_executable(usfm_bench usfm_bench.cc sequence_dataset.cc)
 target_link_libraries(usfm_bench PRIVATE ento3d_sfm ento3d_colmap_bridge ento3d_synth)
 target_compile_definitions(usfm_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")
+add_executable(feature_repeatability_bench feature_repeatability_bench.cc sequence_dataset.cc)
+target_link_libraries(feature_repeatability_bench PRIVATE ento3d_sfm ento3d_colmap_bridge ento3d_synth)
+target_compile_definitions(feature_repeatability_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")
 add_executable(refine_temple_bench refine_temple_bench.cc)
 target_link_libraries(refine_temple_bench PRIVATE ento3d_colmap_bridge ento3d_sfm ento3d_synth)
 target_compile_definitions(refine_temple_bench PRIVATE ENTO3D_DATASETS_DIR="${ENTO3D_DATASETS_DIR}")

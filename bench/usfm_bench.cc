@@ -24,10 +24,9 @@
 #include <vector>
 
 #include "bench/bench_util.h"
-#include "colmap_bridge/middlebury.h"
+#include "bench/sequence_dataset.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
-#include "core/image_io.h"
 #include "sfm/sequence_sfm.h"
 #include "synth/pose_metrics.h"
 
@@ -237,28 +236,10 @@ int main(int argc, char** argv) {
                   args.dataset.c_str());
       return 0;
     }
-    std::vector<fs::path> images;
-    for (const auto& entry : fs::directory_iterator(args.dataset)) {
-      const std::string ext = entry.path().extension().string();
-      if (ext == ".png" || ext == ".jpg" || ext == ".JPG")
-        images.push_back(entry.path());
-    }
-    std::sort(images.begin(), images.end());
-    std::unique_ptr<Reconstruction> truth;
-    if (args.truth) {
-      fs::path par = args.par;
-      if (par.empty())
-        for (const auto& entry : fs::directory_iterator(args.dataset))
-          if (entry.path().string().find("_par.txt") != std::string::npos)
-            par = entry.path();
-      MiddleburyOptions middlebury;
-      const cv::Mat first = ReadImage(images.at(0), ImageReadMode::kGray);
-      middlebury.width = first.cols;
-      middlebury.height = first.rows;
-      middlebury.scale = 1000;  // metres to mm, for the centre errors
-      truth =
-          std::make_unique<Reconstruction>(ReadMiddleburyPar(par, middlebury));
-    }
+    bench::SequenceDataset dataset =
+        bench::LoadSequenceDataset(args.dataset, args.par, args.truth);
+    const std::vector<fs::path>& images = dataset.images;
+    const std::unique_ptr<Reconstruction>& truth = dataset.truth;
     std::unique_ptr<Camera> camera;
     if (truth && !args.guess_focal)
       camera = std::make_unique<Camera>(truth->cameras().begin()->second);

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "sfm/exif_focal.h"
+#include "sfm/model_picture.h"
 #include "sfm/sequence_sfm.h"
 
 namespace fs = std::filesystem;
@@ -109,13 +110,16 @@ void RunSfm(SfmCommandOptions options) {
     WriteModel(model, reconstruction, format);
     const fs::path ply = out / "sparse" / (part.name + ".ply");
     WriteReconstructionPly(ply, reconstruction);
+    // A picture of the cloud and cameras, to check the part at a glance.
+    const fs::path picture = out / "sparse" / (part.name + ".png");
+    WriteImage(picture, RenderModelPicture(reconstruction, part.name));
     std::printf(
         "part %s: %zu images (%s .. %s), %zu points, %.3f px mean "
-        "reprojection error -> %s, %s\n",
+        "reprojection error -> %s, %s, %s\n",
         part.name.c_str(), reconstruction.images().size(),
         part.first_image.c_str(), part.last_image.c_str(),
         reconstruction.points3D().size(), error, model.string().c_str(),
-        ply.string().c_str());
+        ply.string().c_str(), picture.string().c_str());
   }
   for (const std::string& name : summary.duplicate_images)
     std::printf("duplicate (skipped): %s\n", name.c_str());

@@ -9,6 +9,8 @@ add_library(ento3d_sfm
   solver_setup.cc
   feature_detection.cc
   feature_matching.cc
+  feature_repeatability.cc
+  model_picture.cc
   feature_tracks.cc
   hessian_detector.cc
   image_queue_sfm.cc
@@ -31,6 +33,8 @@ ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test
 ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm feature_repeatability SOURCES feature_repeatability_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm model_picture SOURCES model_picture_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)

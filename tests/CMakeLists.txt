@@ -21,6 +21,8 @@ ento3d_add_cli_test(cli_bad_input SOURCES cli_bad_input_test.cc)
 ento3d_add_cli_test(cli_mesh_bad_input SOURCES cli_mesh_bad_input_test.cc)
 # `ento3d eval cloud --align-poses` scores a cloud in a refinement's frame.
 ento3d_add_cli_test(cli_eval_align SOURCES cli_eval_align_test.cc LIBS ento3d_synth)
+# `ento3d sfm` on Kermit (skips without ../shared/datasets).
+ento3d_add_cli_test(cli_sfm SOURCES cli_sfm_test.cc LIBS ento3d_colmap_bridge)
 # `ento3d synth` -> `stack` -> `mask` on a small synthetic folder, bad views included.
 ento3d_add_cli_test(cli_stack_mask SOURCES cli_stack_mask_test.cc)
 # `ento3d run` killed during each step resumes to the same outputs.

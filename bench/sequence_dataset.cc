@@ -1,0 +1,45 @@
+#include "bench/sequence_dataset.h"
+
+#include <algorithm>
+#include <string>
+
+#include "colmap_bridge/middlebury.h"
+#include "core/error.h"
+#include "core/image_io.h"
+
+namespace fs = std::filesystem;
+
+namespace ento3d::bench {
+
+SequenceDataset LoadSequenceDataset(const fs::path& folder, fs::path par,
+                                    bool with_truth) {
+  SequenceDataset dataset;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".png" || ext == ".jpg" || ext == ".JPG") {
+      dataset.images.push_back(entry.path());
+    }
+  }
+  std::sort(dataset.images.begin(), dataset.images.end());
+  Require(!dataset.images.empty(), folder.string(), ": no .png or .jpg images");
+  if (!with_truth) return dataset;
+  if (par.empty()) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().string().find("_par.txt") != std::string::npos) {
+        par = entry.path();
+      }
+    }
+  }
+  Require(!par.empty(), folder.string(),
+          ": no *_par.txt calibration (pass --no-truth for sets without one)");
+  MiddleburyOptions middlebury;
+  const cv::Mat first = ReadImage(dataset.images.front(), ImageReadMode::kGray);
+  middlebury.width = first.cols;
+  middlebury.height = first.rows;
+  middlebury.scale = 1000;  // metres to mm, for the centre errors
+  dataset.truth =
+      std::make_unique<Reconstruction>(ReadMiddleburyPar(par, middlebury));
+  return dataset;
+}
+
+}  // namespace ento3d::bench
