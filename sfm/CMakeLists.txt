@@ -38,6 +38,8 @@ ento3d_add_test(sfm model_picture SOURCES model_picture_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)
+# Needs ../shared/datasets (Kermit); skips without it.
+ento3d_add_test(sfm sequence_reconnect SOURCES sequence_reconnect_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm rig_refinement_rounds SOURCES rig_refinement_rounds_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm nlohmann_json::nlohmann_json)
 # Writes the EXIF of its test images with libexif.

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <set>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -67,6 +68,11 @@ bool SequenceSfmOptions::Check(std::string* error) const {
       !verify.Check(error) || !sfm.Check(error) || !key_images.Check(error) ||
       !pairs.Check(error) || !pair_loops.Check(error))
     return false;
+  if (reconnect_partners < 0) {
+    *error = StrCat("reconnect partners ", reconnect_partners,
+                    " must be >= 0 (0: off)");
+    return false;
+  }
   if (!(focal_guess_factor > 0.1 && focal_guess_factor < 10)) {
     *error = StrCat("focal guess factor ", focal_guess_factor,
                     " must be in (0.1, 10)");
@@ -177,17 +183,22 @@ SequenceSfmSummary RunSequenceSfm(
 
   // Match nearby key images (and, for rings, the ends with each other).
   clock = std::chrono::steady_clock::now();
-  const std::vector<std::pair<int, int>> pair_list =
-      SelectPairs(features, options.pairs);
   const int n = static_cast<int>(keys.size());
   std::vector<std::vector<Eigen::Vector2d>> normalised(n);
   for (int i = 0; i < n; ++i)
     for (const Eigen::Vector2d& xy : views[i].keypoints)
       normalised[i].push_back(start_camera.CamFromImg(xy));
-  std::vector<SfmPairMatches> pairs;
+  // Every verified pair so far, with its rotation for the loop check.
+  std::vector<SfmPairMatches> all_verified;
   std::vector<PairGeometry> geometry;
-  {
-    Progress progress("sfm matching", static_cast<long>(pair_list.size()));
+  std::set<std::pair<int, int>> tried;
+  auto match_pairs = [&](const std::vector<std::pair<int, int>>& selected,
+                         const char* label) {
+    std::vector<std::pair<int, int>> pair_list;  // those not tried yet
+    for (const auto& pair : selected)
+      if (tried.insert(pair).second) pair_list.push_back(pair);
+    if (pair_list.empty()) return;
+    Progress progress(label, static_cast<long>(pair_list.size()));
     for (const auto& [a, b] : pair_list) {
       const auto matches = MatchDescriptors(
           features[a].descriptors, features[b].descriptors, options.matching);
@@ -202,47 +213,99 @@ SequenceSfmSummary RunSequenceSfm(
                matches.size(), " matches, ", verified.inliers.size(),
                " inliers");
       if (verified.verified) {
-        ++summary.verified_pairs;
-        summary.verified_matches += static_cast<long>(verified.inliers.size());
-        pairs.push_back({a, b, verified.inliers});
-        if (options.check_pair_loops)
-          geometry.push_back(
-              {a, b, static_cast<int>(verified.inliers.size()),
-               RotationOfPair(
-                   normalised[a], normalised[b], verified,
-                   options.verify.model == VerificationModel::kEssential,
-                   options.verify.max_error_px /
-                       start_camera.MeanFocalLength())});
+        all_verified.push_back({a, b, verified.inliers});
+        geometry.push_back(
+            {a, b, static_cast<int>(verified.inliers.size()),
+             options.check_pair_loops
+                 ? RotationOfPair(
+                       normalised[a], normalised[b], verified,
+                       options.verify.model == VerificationModel::kEssential,
+                       options.verify.max_error_px /
+                           start_camera.MeanFocalLength())
+                 : Eigen::Matrix3d::Identity()});
       }
       progress.Advance();
     }
-  }
-  if (options.check_pair_loops) {
+  };
+  // The verified pairs that the loop check keeps; sets the summary's counts.
+  auto trusted_pairs = [&]() {
     const std::vector<bool> keep =
-        ConsistentPairs(geometry, options.pair_loops);
+        options.check_pair_loops ? ConsistentPairs(geometry, options.pair_loops)
+                                 : std::vector<bool>(geometry.size(), true);
     std::vector<SfmPairMatches> kept;
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      if (keep[k]) {
-        kept.push_back(std::move(pairs[k]));
+    summary.verified_pairs = 0;
+    summary.verified_matches = 0;
+    summary.inconsistent_pairs = 0;
+    for (size_t k = 0; k < all_verified.size(); ++k) {
+      const SfmPairMatches& pair = all_verified[k];
+      if (!keep[k]) {
+        ++summary.inconsistent_pairs;
+        LogDebug("sfm: dropping pair ", views[pair.a].name, " ",
+                 views[pair.b].name, " (", pair.matches.size(),
+                 " inliers): no loop of pairs confirms its rotation");
         continue;
       }
-      ++summary.inconsistent_pairs;
-      summary.verified_matches -= static_cast<long>(pairs[k].matches.size());
-      LogDebug("sfm: dropping pair ", views[pairs[k].a].name, " ",
-               views[pairs[k].b].name, " (", pairs[k].matches.size(),
-               " inliers): no loop of pairs confirms its rotation");
+      ++summary.verified_pairs;
+      summary.verified_matches += static_cast<long>(pair.matches.size());
+      kept.push_back(pair);
     }
-    summary.verified_pairs -= summary.inconsistent_pairs;
     if (summary.inconsistent_pairs > 0)
-      LogInfo("sfm: dropped ", summary.inconsistent_pairs, " of ", pairs.size(),
-              " verified pairs that no loop confirms");
-    pairs = std::move(kept);
-  }
+      LogInfo("sfm: dropped ", summary.inconsistent_pairs, " of ",
+              all_verified.size(), " verified pairs that no loop confirms");
+    return kept;
+  };
+  match_pairs(SelectPairs(features, options.pairs), "sfm matching");
+  std::vector<SfmPairMatches> pairs = trusted_pairs();
   summary.matching_seconds = Seconds(clock);
 
   clock = std::chrono::steady_clock::now();
   summary.sfm = RunImageQueueSfm(start_camera, views, pairs, options.sfm);
   summary.sfm_seconds = Seconds(clock);
+
+  // A break in sequence order may be none in space (images shot out of
+  // order, a revisit): match each image with its best partners among all
+  // images, found cheaply, and build the parts again.
+  const bool broken =
+      summary.sfm.parts.size() > 1 || !summary.sfm.unregistered.empty();
+  if (broken && options.reconnect_partners > 0 &&
+      options.pairs.preselect_partners == 0) {
+    clock = std::chrono::steady_clock::now();
+    PairSelectionOptions partners = options.pairs;
+    partners.window = 0;
+    partners.close_loop = false;
+    partners.preselect_partners = options.reconnect_partners;
+    const long before = summary.tried_pairs;
+    match_pairs(SelectPairs(features, partners), "sfm reconnecting");
+    if (summary.tried_pairs > before) {
+      pairs = trusted_pairs();
+      summary.matching_seconds += Seconds(clock);
+      clock = std::chrono::steady_clock::now();
+      ImageQueueSfmSummary again =
+          RunImageQueueSfm(start_camera, views, pairs, options.sfm);
+      summary.sfm_seconds += Seconds(clock);
+      LogInfo("sfm: the sequence broke into ", summary.sfm.parts.size(),
+              " part(s) (", summary.sfm.unregistered.size(),
+              " images left out); matching each image with its ",
+              options.reconnect_partners, " best partners (",
+              summary.tried_pairs - before, " new pairs) gives ",
+              again.parts.size(), " part(s) (", again.unregistered.size(),
+              " left out)");
+      const int rebuilt_images = static_cast<int>(views.size()) -
+                                 static_cast<int>(again.unregistered.size());
+      const int first_images =
+          static_cast<int>(views.size()) -
+          static_cast<int>(summary.sfm.unregistered.size());
+      // Keep the new parts when they hold more images, or as many in fewer
+      // parts.
+      if (rebuilt_images > first_images ||
+          (rebuilt_images == first_images &&
+           again.parts.size() < summary.sfm.parts.size())) {
+        again.local_adjustments += summary.sfm.local_adjustments;
+        again.global_adjustments += summary.sfm.global_adjustments;
+        summary.sfm = std::move(again);
+      }
+    }
+  }
   return summary;
 }
 

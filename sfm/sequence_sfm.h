@@ -30,6 +30,12 @@ struct SequenceSfmOptions {
   // (repeated or symmetric texture, e.g. opposite sides of a ring).
   bool check_pair_loops = true;
   PairConsistencyOptions pair_loops;
+  // When the sequence breaks into parts (or leaves images out) and no
+  // preselection ran (pairs.preselect_partners = 0), each image is matched
+  // with its this many best partners among all images (found by the cheap
+  // preselection) and the parts are built again: parts that are apart only
+  // in sequence order (images shot out of order, a revisit) join. 0: off.
+  int reconnect_partners = 6;
   // Focal length guess in pixels when `camera` is not given: this factor
   // times the larger image side.
   double focal_guess_factor = 1.2;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
+#include "core/image_io.h"
 #include "core/ply_io.h"
 #include "core/test_util.h"
 #include "tests/cli_runner.h"
@@ -55,6 +56,14 @@ TEST(CliBadInput, UnreadableFile) {
                      {"cloud.ply", "is a folder"});
   ExpectCleanFailure({"rig", (dir / "cloud.ply").string()},
                      {"rig.yaml", "no such file"});
+}
+
+TEST(CliBadInput, SfmNeedsTwoImages) {
+  const auto dir = testing::FreshTempDir("cli_sfm_one_image");
+  cv::Mat image(48, 64, CV_8UC3, cv::Scalar(90, 120, 150));
+  WriteImage(dir / "only.png", image);
+  ExpectCleanFailure({"sfm", dir.string(), "--out", (dir / "out").string()},
+                     {"at least 2 images", dir.string()});
 }
 
 TEST(CliBadInput, MalformedRigYaml) {
