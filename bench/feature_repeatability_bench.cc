@@ -136,8 +136,8 @@ void ScoreImage(const cv::Mat& image, const FeatureSet& set, const Args& args,
   }
 }
 
-void ScoreSequence(const bench::SequenceDataset& dataset, const fs::path& root,
-                   const FeatureSet& set, const Args& args, SetRow* row) {
+void ScoreSequence(const bench::SequenceDataset& dataset, const FeatureSet& set,
+                   const Args& args, SetRow* row) {
   SequenceSfmOptions options;
   options.features.detector = set.detector;
   options.features.add_hog = set.hog;
@@ -148,7 +148,7 @@ void ScoreSequence(const bench::SequenceDataset& dataset, const fs::path& root,
   for (int r = 0; r < args.runs; ++r) {
     const Clock::time_point start = Clock::now();
     const SequenceSfmSummary summary =
-        RunSequenceSfm(dataset.images, root, &camera, options);
+        RunSequenceSfm(dataset.images, dataset.root, &camera, options);
     times.push_back(SecondsSince(start));
     if (summary.sfm.parts.empty()) continue;
     const Reconstruction* largest = &summary.sfm.parts[0].reconstruction;
@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
         row.name = set.Name();
         std::fprintf(stderr, "feature set %s ...\n", row.name.c_str());
         ScoreImage(image, set, args, &row);
-        if (dataset) ScoreSequence(*dataset, args.sequence, set, args, &row);
+        if (dataset) ScoreSequence(*dataset, set, args, &row);
         rows.push_back(row);
       }
     }

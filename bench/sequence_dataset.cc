@@ -6,6 +6,7 @@
 #include "colmap_bridge/middlebury.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "synth/truth_io.h"
 
 namespace fs = std::filesystem;
 
@@ -14,15 +15,24 @@ namespace ento3d::bench {
 SequenceDataset LoadSequenceDataset(const fs::path& folder, fs::path par,
                                     bool with_truth) {
   SequenceDataset dataset;
-  for (const auto& entry : fs::directory_iterator(folder)) {
+  const fs::path poses = folder / "truth" / "poses.json";
+  const bool synthetic =
+      fs::exists(poses) && fs::is_directory(folder / "images");
+  dataset.root = synthetic ? folder / "images" : folder;
+  for (const auto& entry : fs::directory_iterator(dataset.root)) {
     const std::string ext = entry.path().extension().string();
     if (ext == ".png" || ext == ".jpg" || ext == ".JPG") {
       dataset.images.push_back(entry.path());
     }
   }
   std::sort(dataset.images.begin(), dataset.images.end());
-  Require(!dataset.images.empty(), folder.string(), ": no .png or .jpg images");
+  Require(!dataset.images.empty(), dataset.root.string(),
+          ": no .png or .jpg images");
   if (!with_truth) return dataset;
+  if (synthetic) {
+    dataset.truth = std::make_unique<Reconstruction>(ReadPosesJson(poses));
+    return dataset;
+  }
   if (par.empty()) {
     for (const auto& entry : fs::directory_iterator(folder)) {
       if (entry.path().string().find("_par.txt") != std::string::npos) {

@@ -8,8 +8,10 @@
 //
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
-//              [--no-pair-loops] [--loop-deg 5]
+//              [--no-pair-loops] [--loop-deg 5] [--klt]
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
+//   usfm_bench --dataset SPECIMEN  (ento3d synth --slices 1: its images/
+//              and truth/poses.json) [--colmap-matcher sequential]
 // USFM_BENCH_PER_IMAGE=1 in the environment prints each image's errors.
 #include <sys/resource.h>
 
@@ -51,6 +53,8 @@ struct Args {
   bool pair_loops = true;
   double loop_deg = 0;  // 0: the default
   bool colmap = true, truth = true, guess_focal = false;
+  std::string colmap_matcher = "exhaustive";  // or "sequential"
+  bool klt = false;  // consecutive images matched by KLT tracking
 };
 
 struct Row {
@@ -104,17 +108,19 @@ double PeakMb(int who) {
   return usage.ru_maxrss / 1024.0;
 }
 
-void RunOurs(const Args& args, const std::vector<fs::path>& images,
-             const Camera* camera, const Reconstruction* truth, Row* row) {
+void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
+             const Camera* camera, Row* row) {
+  const Reconstruction* truth = dataset.truth.get();
   SequenceSfmOptions options;
   options.pairs.preselect_partners = args.partners;
   options.check_pair_loops = args.pair_loops;
+  options.track_consecutive = args.klt;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   for (int run = 0; run < args.runs; ++run) {
     const auto start = Clock::now();
     const double cpu = CpuSeconds(RUSAGE_SELF);
     const SequenceSfmSummary summary =
-        RunSequenceSfm(images, args.dataset, camera, options);
+        RunSequenceSfm(dataset.images, dataset.root, camera, options);
     row->total_s.push_back(SecondsSince(start));
     row->cpu_s.push_back(CpuSeconds(RUSAGE_SELF) - cpu);
     row->extract_s.push_back(summary.feature_seconds);
@@ -133,7 +139,10 @@ void Colmap(const std::string& command) {
   Require(std::system(full.c_str()) == 0, "colmap failed: ", full);
 }
 
-void RunColmap(const Args& args, const Reconstruction* truth, Row* row) {
+void RunColmap(const Args& args, const bench::SequenceDataset& dataset,
+               Row* row) {
+  const Reconstruction* truth = dataset.truth.get();
+  const std::string images = dataset.root.string();
   for (int run = 0; run < args.runs; ++run) {
     const fs::path work = fs::path(args.work) / "colmap";
     fs::remove_all(work);
@@ -142,15 +151,15 @@ void RunColmap(const Args& args, const Reconstruction* truth, Row* row) {
     auto start = Clock::now();
     const double cpu = CpuSeconds(RUSAGE_CHILDREN);
     Colmap("feature_extractor --database_path " + db + " --image_path " +
-           args.dataset +
+           images +
            " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0");
     row->extract_s.push_back(SecondsSince(start));
     auto stage = Clock::now();
-    Colmap("exhaustive_matcher --database_path " + db +
+    Colmap(args.colmap_matcher + "_matcher --database_path " + db +
            " --SiftMatching.use_gpu 0");
     row->match_s.push_back(SecondsSince(stage));
     stage = Clock::now();
-    Colmap("mapper --database_path " + db + " --image_path " + args.dataset +
+    Colmap("mapper --database_path " + db + " --image_path " + images +
            " --output_path " + (work / "sparse").string());
     row->map_s.push_back(SecondsSince(stage));
     row->total_s.push_back(SecondsSince(start));
@@ -219,6 +228,10 @@ int main(int argc, char** argv) {
       args.pair_loops = false;
     else if (a == "--loop-deg")
       args.loop_deg = std::stod(next());
+    else if (a == "--klt")
+      args.klt = true;
+    else if (a == "--colmap-matcher")
+      args.colmap_matcher = next();
     else if (a == "--no-colmap")
       args.colmap = false;
     else if (a == "--no-truth")
@@ -240,21 +253,25 @@ int main(int argc, char** argv) {
         bench::LoadSequenceDataset(args.dataset, args.par, args.truth);
     const std::vector<fs::path>& images = dataset.images;
     const std::unique_ptr<Reconstruction>& truth = dataset.truth;
+    Require<OptionError>(args.colmap_matcher == "exhaustive" ||
+                             args.colmap_matcher == "sequential",
+                         "--colmap-matcher ", args.colmap_matcher,
+                         ": use exhaustive or sequential");
     std::unique_ptr<Camera> camera;
     if (truth && !args.guess_focal)
       camera = std::make_unique<Camera>(truth->cameras().begin()->second);
     std::vector<Row> rows;
     Row ours;
-    ours.method = std::string("ento3d sfm (sift, queue 15/6") +
-                  (camera ? ", given K)" : ", guessed f)");
+    ours.method = std::string("ento3d sfm (sift") + (args.klt ? " + klt" : "") +
+                  ", queue 15/6" + (camera ? ", given K)" : ", guessed f)");
     ours.images = images.size();
-    RunOurs(args, images, camera.get(), truth.get(), &ours);
+    RunOurs(args, dataset, camera.get(), &ours);
     rows.push_back(ours);
     if (args.colmap) {
       Row colmap;
-      colmap.method = "colmap 3.8 (cpu, exhaustive)";
+      colmap.method = "colmap 3.8 (cpu, " + args.colmap_matcher + ")";
       colmap.images = images.size();
-      RunColmap(args, truth.get(), &colmap);
+      RunColmap(args, dataset, &colmap);
       rows.push_back(colmap);
     }
     std::printf("dataset: %s (%zu images)\n", args.dataset.c_str(),

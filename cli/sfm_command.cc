@@ -169,6 +169,9 @@ void AddSfmCommand(CLI::App& app) {
   cmd->add_option("--max-features", s.features.max_features,
                   "Most features per image")
       ->capture_default_str();
+  cmd->add_flag("--klt", s.track_consecutive,
+                "Match consecutive images by KLT tracking (video-like "
+                "sequences with small motion)");
   cmd->add_option("--match-window", s.pairs.window,
                   "Each image is matched with this many following ones")
       ->capture_default_str();

@@ -11,6 +11,7 @@ add_library(ento3d_sfm
   feature_matching.cc
   feature_repeatability.cc
   model_picture.cc
+  klt_matching.cc
   feature_tracks.cc
   hessian_detector.cc
   image_queue_sfm.cc
@@ -35,6 +36,7 @@ ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_repeatability SOURCES feature_repeatability_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm model_picture SOURCES model_picture_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm klt_matching SOURCES klt_matching_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)

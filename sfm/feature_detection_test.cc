@@ -77,7 +77,9 @@ TEST_P(WarpedMatchTest, MatchesAgreeWithTheKnownWarp) {
   const ImageFeatures b = DetectFeatures(warped, options);
   ASSERT_GT(a.keypoints.size(), 100u) << FeatureDetectorName(c.detector);
   ASSERT_EQ(a.descriptors.rows, static_cast<int>(a.keypoints.size()));
-  if (c.hog) EXPECT_GT(a.descriptors.cols, 128);
+  if (c.hog) {
+    EXPECT_GT(a.descriptors.cols, 128);
+  }
   const auto matches = MatchDescriptors(a.descriptors, b.descriptors, {});
   int correct = 0;
   const double fraction = CorrectFraction(a, b, matches, warp, &correct);

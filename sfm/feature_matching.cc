@@ -1,6 +1,9 @@
 #include "sfm/feature_matching.h"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -28,6 +31,48 @@ std::vector<int> RatioNearest(const cv::Mat& query, const cv::Mat& train,
 }
 
 }  // namespace
+
+std::vector<std::pair<int, int>> MatchNearestPoints(
+    const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b,
+    double tolerance) {
+  // b's points in cells of the tolerance's size: candidates lie in the
+  // 3 x 3 cells around a point.
+  auto cell = [tolerance](const cv::Point2d& p) {
+    return std::make_pair(static_cast<long>(std::floor(p.x / tolerance)),
+                          static_cast<long>(std::floor(p.y / tolerance)));
+  };
+  auto key = [](long x, long y) { return (x << 32) ^ (y & 0xffffffffL); };
+  std::unordered_map<long, std::vector<int>> cells;
+  for (size_t j = 0; j < b.size(); ++j) {
+    const auto [x, y] = cell(b[j]);
+    cells[key(x, y)].push_back(static_cast<int>(j));
+  }
+  std::vector<std::tuple<double, int, int>> candidates;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const auto [x, y] = cell(a[i]);
+    for (long dy = -1; dy <= 1; ++dy) {
+      for (long dx = -1; dx <= 1; ++dx) {
+        const auto found = cells.find(key(x + dx, y + dy));
+        if (found == cells.end()) continue;
+        for (int j : found->second) {
+          const double d = cv::norm(a[i] - b[j]);
+          if (d <= tolerance) {
+            candidates.emplace_back(d, static_cast<int>(i), j);
+          }
+        }
+      }
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<bool> used_a(a.size(), false), used_b(b.size(), false);
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [d, i, j] : candidates) {
+    if (used_a[i] || used_b[j]) continue;
+    used_a[i] = used_b[j] = true;
+    pairs.emplace_back(i, j);
+  }
+  return pairs;
+}
 
 bool MatchOptions::Check(std::string* error) const {
   if (!(ratio > 0 && ratio <= 1)) {

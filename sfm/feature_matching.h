@@ -26,6 +26,14 @@ std::vector<std::pair<int, int>> MatchDescriptors(const cv::Mat& a,
                                                   const cv::Mat& b,
                                                   const MatchOptions& options);
 
+// One-to-one pairs (index in a, index in b) of points closer than
+// `tolerance` pixels, the closest first (greedy): points found again at a
+// known position (repeatability), or tracked points snapped to detected
+// ones.
+std::vector<std::pair<int, int>> MatchNearestPoints(
+    const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b,
+    double tolerance);
+
 enum class VerificationModel { kEssential, kFundamental };
 
 struct VerifyOptions {

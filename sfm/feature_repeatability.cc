@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
-#include <unordered_map>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -43,50 +41,6 @@ std::vector<int> CommonPoints(const ImageFeatures& features, cv::Size size,
     in_original->push_back(Apply(to_original, p));
   }
   return kept;
-}
-
-// One-to-one pairs of points (a's index, b's index) closer than
-// `tolerance`, the closest first (greedy, as the protocol counts them).
-std::vector<std::pair<int, int>> OneToOnePairs(
-    const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b,
-    double tolerance) {
-  // b's points in cells of the tolerance's size: candidates lie in the
-  // 3 x 3 cells around a point.
-  auto cell = [tolerance](const cv::Point2d& p) {
-    return std::make_pair(static_cast<long>(std::floor(p.x / tolerance)),
-                          static_cast<long>(std::floor(p.y / tolerance)));
-  };
-  auto key = [](long x, long y) { return (x << 32) ^ (y & 0xffffffffL); };
-  std::unordered_map<long, std::vector<int>> cells;
-  for (size_t j = 0; j < b.size(); ++j) {
-    const auto [x, y] = cell(b[j]);
-    cells[key(x, y)].push_back(static_cast<int>(j));
-  }
-  std::vector<std::tuple<double, int, int>> candidates;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const auto [x, y] = cell(a[i]);
-    for (long dy = -1; dy <= 1; ++dy) {
-      for (long dx = -1; dx <= 1; ++dx) {
-        const auto found = cells.find(key(x + dx, y + dy));
-        if (found == cells.end()) continue;
-        for (int j : found->second) {
-          const double d = cv::norm(a[i] - b[j]);
-          if (d <= tolerance) {
-            candidates.emplace_back(d, static_cast<int>(i), j);
-          }
-        }
-      }
-    }
-  }
-  std::sort(candidates.begin(), candidates.end());
-  std::vector<bool> used_a(a.size(), false), used_b(b.size(), false);
-  std::vector<std::pair<int, int>> pairs;
-  for (const auto& [d, i, j] : candidates) {
-    if (used_a[i] || used_b[j]) continue;
-    used_a[i] = used_b[j] = true;
-    pairs.emplace_back(i, j);
-  }
-  return pairs;
 }
 
 }  // namespace
@@ -186,7 +140,7 @@ RepeatabilityScores MeasureRepeatability(
   const double mean = 0.5 * (a.size() + b.size());
   if (mean == 0) return scores;
   scores.correspondences =
-      static_cast<int>(OneToOnePairs(a, b, options.tolerance_px).size());
+      static_cast<int>(MatchNearestPoints(a, b, options.tolerance_px).size());
   scores.repeatability = scores.correspondences / mean;
 
   if (original.descriptors.empty() || changed.descriptors.empty()) {

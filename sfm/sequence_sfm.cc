@@ -64,7 +64,7 @@ Eigen::Matrix3d RotationOfPair(const std::vector<Eigen::Vector2d>& a,
 }  // namespace
 
 bool SequenceSfmOptions::Check(std::string* error) const {
-  if (!features.Check(error) || !matching.Check(error) ||
+  if (!features.Check(error) || !matching.Check(error) || !klt.Check(error) ||
       !verify.Check(error) || !sfm.Check(error) || !key_images.Check(error) ||
       !pairs.Check(error) || !pair_loops.Check(error))
     return false;
@@ -200,8 +200,18 @@ SequenceSfmSummary RunSequenceSfm(
     if (pair_list.empty()) return;
     Progress progress(label, static_cast<long>(pair_list.size()));
     for (const auto& [a, b] : pair_list) {
-      const auto matches = MatchDescriptors(
-          features[a].descriptors, features[b].descriptors, options.matching);
+      // Consecutive key images of a dense sequence: tracked, unless too few
+      // points track (then by descriptors after all).
+      std::vector<std::pair<int, int>> matches;
+      if (options.track_consecutive && b == a + 1) {
+        matches =
+            MatchByTracking(gray[keys[a]], features[a].keypoints, gray[keys[b]],
+                            features[b].keypoints, options.klt);
+      }
+      if (static_cast<int>(matches.size()) < options.verify.min_inliers) {
+        matches = MatchDescriptors(features[a].descriptors,
+                                   features[b].descriptors, options.matching);
+      }
       const VerifiedPair verified =
           options.verify.model == VerificationModel::kEssential
               ? VerifyMatches(normalised[a], normalised[b], matches,

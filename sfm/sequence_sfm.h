@@ -12,13 +12,20 @@
 #include "sfm/feature_matching.h"
 #include "sfm/image_queue_sfm.h"
 #include "sfm/key_images.h"
+#include "sfm/klt_matching.h"
 #include "sfm/pair_selection.h"
 
 namespace ento3d {
 
 struct SequenceSfmOptions {
-  FeatureOptions features;   // detector and descriptors
-  MatchOptions matching;     // ratio test, mutual check
+  FeatureOptions features;  // detector and descriptors
+  MatchOptions matching;    // ratio test, mutual check
+  // Match consecutive key images by KLT tracking (klt_matching.h) instead
+  // of descriptors, for video-like sequences with small motion between
+  // frames; other pairs, and consecutive ones too few points track, by
+  // descriptors.
+  bool track_consecutive = false;
+  KltMatchOptions klt;
   VerifyOptions verify;      // E / F RANSAC
   ImageQueueSfmOptions sfm;  // queue, registration, adjustment
   KeyImageOptions key_images;
