@@ -48,8 +48,14 @@ std::vector<fs::path> ListImages(const fs::path& folder) {
       images.push_back(entry.path());
   }
   std::sort(images.begin(), images.end());
+  // A dataset laid out as FOLDER/images/: say where the photos are.
+  const std::string hint = images.empty() && fs::is_directory(folder / "images")
+                               ? "; its images/ folder may hold them: give " +
+                                     (folder / "images").string()
+                               : "";
   Require(images.size() >= 2, "structure from motion needs at least 2 images; ",
-          folder.string(), " holds ", images.size(), " (png, jpg, tif or bmp)");
+          folder.string(), " holds ", images.size(), " (png, jpg, tif or bmp)",
+          hint);
   return images;
 }
 

@@ -67,7 +67,7 @@ cv::Mat RenderModelPicture(const Reconstruction& model,
   }
 
   // Up: the normal of the cameras' plane when they span one, else of the
-  // points'; pointing to the side the cameras look from.
+  // points'.
   const PrincipalAxes point_axes = ComputePrincipalAxes(points);
   PrincipalAxes axes = point_axes;
   if (centres.size() >= 3) {
@@ -76,13 +76,22 @@ cv::Mat RenderModelPicture(const Reconstruction& model,
       axes = camera_axes;
     }
   }
+  // Pointing up: cameras are mostly held upright, so their image up (-y)
+  // tells; where it does not (a drone looking straight down), the side the
+  // cameras look from.
   Eigen::Vector3d up = axes.axes.col(0);
-  double facing = 0;
+  double upright = 0, facing = 0;
+  for (const auto& [id, image] : model.images()) {
+    upright -=
+        (image.cam_from_world.rotation.conjugate() * Eigen::Vector3d::UnitY())
+            .dot(up);
+  }
   for (size_t i = 0; i < centres.size(); ++i) {
     facing +=
         (centres[i] - point_axes.centroid).dot(up) - directions[i].dot(up);
   }
-  if (facing < 0) up = -up;
+  const bool held_upright = std::abs(upright) > 0.3 * centres.size();
+  if ((held_upright ? upright : facing) < 0) up = -up;
   const Eigen::Vector3d long_axis = axes.axes.col(2);
   const Eigen::Vector3d across = up.cross(long_axis);
   const PanelAxes top{long_axis, -across, up};

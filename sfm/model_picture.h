@@ -1,9 +1,11 @@
 // A picture of a sparse model for a person to check an SfM result at a
 // glance: its points in their colours and its cameras (red, with a short
 // line along the viewing direction), seen orthographically from above and
-// from the side. "Above" looks along the normal of the plane the cameras
+// from the side. "Above" looks down the normal of the plane the cameras
 // lie nearest (a ring around an object, a drone's flight), or of the
-// points' plane when the cameras do not span one.
+// points' plane when the cameras do not span one; up is where the cameras'
+// images have theirs, or (cameras looking straight down) where the
+// cameras are.
 #pragma once
 
 #include <string>

@@ -36,8 +36,9 @@ Reconstruction RingModel() {
   }
   for (int i = 0; i < 500; ++i) {
     Point3D p;
+    // Above the cameras' height, as a building seen from the street.
     p.xyz = Eigen::Vector3d(std::sin(i * 1.1), std::cos(i * 0.7),
-                            std::sin(i * 0.3));
+                            1.5 + std::sin(i * 0.3));
     p.color = Vector3ub(0, 255, 0);
     model.AddPoint3D(i + 1, p);
   }
@@ -81,7 +82,8 @@ TEST(ModelPicture, ShowsARingFromAboveAndEdgeOnFromTheSide) {
   const cv::Vec3b red(40, 40, 255), green(0, 255, 0);
   const Spread top_cameras = PixelsOf(top, red),
                side_cameras = PixelsOf(side, red),
-               top_points = PixelsOf(top, green);
+               top_points = PixelsOf(top, green),
+               side_points = PixelsOf(side, green);
   ASSERT_GT(top_cameras.count, 12 * 10);
   ASSERT_GT(top_points.count, 100);
   // From above the cameras surround the points...
@@ -89,8 +91,10 @@ TEST(ModelPicture, ShowsARingFromAboveAndEdgeOnFromTheSide) {
   EXPECT_NEAR(top_cameras.mean_y, 150, 10);
   EXPECT_NEAR(top_points.mean_x, 150, 10);
   EXPECT_GT(top_cameras.sd_y, 60);
-  // ...and from the side they line up at one height.
+  // ...and from the side they line up at one height, below the points
+  // (the cameras' images are upright: up is up).
   EXPECT_LT(side_cameras.sd_y, 5);
+  EXPECT_LT(side_points.mean_y, side_cameras.mean_y - 10);
 }
 
 TEST(ModelPicture, RejectsAnEmptyModelAndBadOptions) {
