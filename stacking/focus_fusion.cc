@@ -249,7 +249,7 @@ FusionResult FuseStack(const SliceSource& source,
     FocusMeasureInto(gray, options.focus, &focus);
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < size.height; ++y) {
-      const float* f = focus.ptr<float>(y);
+      float* f = focus.ptr<float>(y);
       const uchar* v = valid.empty() ? nullptr : valid.ptr<uchar>(y);
       const float* d = suppress_halos ? distance.ptr<float>(y) : nullptr;
       float* best_d = suppress_halos ? best_distance.ptr<float>(y) : nullptr;
@@ -270,8 +270,11 @@ FusionResult FuseStack(const SliceSource& source,
             after[x] = -1.0f;
           }
         } else if (peak && k > 0 && index[x] == k - 1) {
-          after[x] = f[x];
+          after[x] = v == nullptr || v[x] ? f[x] : -1.0f;
         }
+        // Outside this slice's frame its focus says nothing (for the next
+        // slice's peak).
+        if (peak && v != nullptr && !v[x]) f[x] = -1.0f;
       }
     }
     if (options.sub_slice_peak) std::swap(previous_focus, focus);
