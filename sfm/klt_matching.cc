@@ -11,12 +11,15 @@ namespace ento3d {
 bool KltMatchOptions::Check(std::string* error) const {
   if (window_px < 5 || window_px > 101 || window_px % 2 == 0 ||
       pyramid_levels < 0 || pyramid_levels > 8 || !(forward_backward_px > 0) ||
-      !(max_snap_px > 0)) {
+      !(max_snap_px > 0) || patch_px < 3 || patch_px > 51 ||
+      !(min_patch_correlation >= -1 && min_patch_correlation < 1)) {
     *error = StrCat("klt: window ", window_px, " px, ", pyramid_levels,
                     " levels, forward-backward ", forward_backward_px,
-                    " px, snap ", max_snap_px,
-                    " px: use an odd window of 5..101, 0..8 levels and "
-                    "positive distances");
+                    " px, snap ", max_snap_px, " px, patch ", patch_px,
+                    " px, correlation ", min_patch_correlation,
+                    ": use an odd window of 5..101, 0..8 levels, positive "
+                    "distances, a patch of 3..51 px and a correlation in "
+                    "[-1, 1)");
     return false;
   }
   return true;

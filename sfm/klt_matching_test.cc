@@ -63,6 +63,9 @@ TEST(KltMatching, RejectsBadInput) {
   KltMatchOptions options;
   options.window_px = 4;
   EXPECT_THROW(MatchByTracking(a, {}, a, {}, options), OptionError);
+  options = KltMatchOptions();
+  options.patch_px = 1;
+  EXPECT_THROW(MatchByTracking(a, {}, a, {}, options), OptionError);
   EXPECT_THROW(
       MatchByTracking(a, {}, Texture(32, 48, 2), {}, KltMatchOptions()), Error);
 }
