@@ -55,7 +55,8 @@ cv::Mat RenderModelPicture(const Reconstruction& model,
   Require(!model.images().empty() && !model.points3D().empty(),
           "model picture: the model has ", model.images().size(),
           " images and ", model.points3D().size(), " points; nothing to draw");
-  std::vector<Eigen::Vector3d> points, centres, directions;
+  // Per camera: centre, viewing direction and its image's up (-y).
+  std::vector<Eigen::Vector3d> points, centres, directions, image_ups;
   std::vector<cv::Scalar> colours;
   for (const auto& [id, p] : model.points3D()) {
     points.push_back(p.xyz);
@@ -64,6 +65,8 @@ cv::Mat RenderModelPicture(const Reconstruction& model,
   for (const auto& [id, image] : model.images()) {
     centres.push_back(image.ProjectionCentre());
     directions.push_back(image.ViewingDirection());
+    image_ups.push_back(-(image.cam_from_world.rotation.conjugate() *
+                          Eigen::Vector3d::UnitY()));
   }
 
   // Up: the normal of the cameras' plane when they span one, else of the
@@ -81,12 +84,8 @@ cv::Mat RenderModelPicture(const Reconstruction& model,
   // cameras look from.
   Eigen::Vector3d up = axes.axes.col(0);
   double upright = 0, facing = 0;
-  for (const auto& [id, image] : model.images()) {
-    upright -=
-        (image.cam_from_world.rotation.conjugate() * Eigen::Vector3d::UnitY())
-            .dot(up);
-  }
   for (size_t i = 0; i < centres.size(); ++i) {
+    upright += image_ups[i].dot(up);
     facing +=
         (centres[i] - point_axes.centroid).dot(up) - directions[i].dot(up);
   }

@@ -300,15 +300,11 @@ SequenceSfmSummary RunSequenceSfm(
               summary.tried_pairs - before, " new pairs) gives ",
               again.parts.size(), " part(s) (", again.unregistered.size(),
               " left out)");
-      const int rebuilt_images = static_cast<int>(views.size()) -
-                                 static_cast<int>(again.unregistered.size());
-      const int first_images =
-          static_cast<int>(views.size()) -
-          static_cast<int>(summary.sfm.unregistered.size());
-      // Keep the new parts when they hold more images, or as many in fewer
-      // parts.
-      if (rebuilt_images > first_images ||
-          (rebuilt_images == first_images &&
+      // Keep the new parts when they leave fewer images out, or as many in
+      // fewer parts.
+      const size_t left_out = summary.sfm.unregistered.size();
+      if (again.unregistered.size() < left_out ||
+          (again.unregistered.size() == left_out &&
            again.parts.size() < summary.sfm.parts.size())) {
         again.local_adjustments += summary.sfm.local_adjustments;
         again.global_adjustments += summary.sfm.global_adjustments;
