@@ -10,7 +10,7 @@
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
 //              [--window 4] [--max-features 4000] [--refine-given]
-//              [--growth 1.3]
+//              [--growth 1.3] [--tolerance 1e-6]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -66,6 +66,7 @@ struct Args {
   // fy of a PINHOLE camera apart drifts their ratio).
   bool refine_given = false;
   double growth = -1;      // sfm.global_growth_ratio (< 0: the default)
+  double tolerance = -1;   // sfm.intermediate_function_tolerance (< 0: default)
   std::string key_images;  // "", klt, pcp or plain
 };
 
@@ -140,6 +141,8 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   if (camera && !args.refine_given)
     options.sfm.refine_focal_length = options.sfm.refine_extra_params = false;
   if (args.growth >= 0) options.sfm.global_growth_ratio = args.growth;
+  if (args.tolerance >= 0)
+    options.sfm.intermediate_function_tolerance = args.tolerance;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
@@ -222,7 +225,7 @@ void Print(const std::vector<Row>& rows) {
       "---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     std::printf(
-        "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | "
+        "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.4f | %.4f | %.4f | "
         "%.2f | %.2f | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
         r.method.c_str(), r.images, r.keys ? r.keys : r.images, r.registered,
         r.parts, r.points, r.reprojection_px, r.rotation_median_deg,
@@ -273,6 +276,8 @@ int main(int argc, char** argv) {
       args.refine_given = true;
     else if (a == "--growth")
       args.growth = std::stod(next());
+    else if (a == "--tolerance")
+      args.tolerance = std::stod(next());
     else if (a == "--blocks")
       args.blocks = true;
     else if (a == "--key-images")

@@ -79,11 +79,17 @@ struct RigReprojectionCost {
 };
 
 // Reprojection error with a free pose: quaternion (x, y, z, w as Eigen
-// stores it) and translation.
+// stores it) and translation, as two blocks or as one of 7.
 template <typename Model>
 struct PoseReprojectionCost {
   PoseReprojectionCost(const Eigen::Vector2d& observed, double weight)
       : observed(observed), weight(weight) {}
+
+  template <typename T>
+  bool operator()(const T* pose, const T* camera_params, const T* point,
+                  T* residual) const {
+    return (*this)(pose, pose + 4, camera_params, point, residual);
+  }
 
   template <typename T>
   bool operator()(const T* quaternion, const T* translation,

@@ -7,6 +7,7 @@
 #include <set>
 
 #include <ceres/ceres.h>
+#include <ceres/product_manifold.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -46,10 +47,19 @@ Eigen::Vector3d TriangulateTwo(const Rigid3& p1, const Eigen::Vector2d& u1,
   return h.head<3>() / h[3];
 }
 
+// A pose as one parameter block: quaternion (x, y, z, w, Eigen's storage
+// order) then translation. One block per image, rather than a quaternion
+// and a translation apart, halves the blocks the Schur elimination pairs up
+// per point and lets Ceres use its specialised 2x3x6 kernels.
 struct PoseBlock {
-  double q[4];  // x, y, z, w (Eigen's storage order)
-  double t[3];
+  double v[7];
+  double* q() { return v; }
+  const double* q() const { return v; }
+  double* t() { return v + 4; }
+  const double* t() const { return v + 4; }
 };
+using PoseManifold = ceres::ProductManifold<ceres::EigenQuaternionManifold,
+                                            ceres::EuclideanManifold<3>>;
 
 // The state of one part under construction.
 class PartBuilder {
@@ -142,7 +152,8 @@ class PartBuilder {
       std::fill(has_point_.begin(), has_point_.end(), false);
       return false;
     }
-    Adjust(order_, false, options_.local_iterations);
+    Adjust(order_, false, options_.local_iterations,
+           options_.intermediate_function_tolerance);
     return true;
   }
 
@@ -193,12 +204,13 @@ class PartBuilder {
       // The model grew by the ratio: adjust all of it with the intrinsics
       // (as COLMAP's mapper does), before a bad starting focal length
       // bends the rest of the sequence.
-      AdjustAll(1);
+      AdjustAll(1, options_.intermediate_function_tolerance);
       since_adjustment_ = 0;
     } else if (since_adjustment_ >= options_.queue_step) {
       const int m = std::min<int>(options_.queue_size, order_.size());
       std::vector<int> queue(order_.end() - m, order_.end());
-      Adjust(queue, false, options_.local_iterations);
+      Adjust(queue, false, options_.local_iterations,
+             options_.intermediate_function_tolerance);
       ++local_adjustments;
       since_adjustment_ = 0;
     }
@@ -207,9 +219,9 @@ class PartBuilder {
 
   // `rounds` of a global adjustment followed by triangulating the points
   // that can be (again) with the refined poses and intrinsics.
-  void AdjustAll(int rounds) {
+  void AdjustAll(int rounds, double function_tolerance) {
     for (int round = 0; round < rounds; ++round) {
-      Adjust(order_, true, options_.global_iterations);
+      Adjust(order_, true, options_.global_iterations, function_tolerance);
       ++global_adjustments;
       for (const int view : order_) TriangulateView(view);
     }
@@ -266,6 +278,8 @@ class PartBuilder {
 
   int local_adjustments = 0;
   int global_adjustments = 0;
+  long solver_iterations = 0;
+  double solver_seconds = 0;
 
  private:
   double Focal() const { return camera_.MeanFocalLength(); }
@@ -334,14 +348,14 @@ class PartBuilder {
   // part stays fixed as the gauge) and of every point they see; other
   // registered views that see those points are held fixed.
   void Adjust(const std::vector<int>& variable, bool refine_camera,
-              int iterations) {
+              int iterations, double function_tolerance) {
     std::set<int> variable_views(variable.begin(), variable.end());
     std::map<int, PoseBlock> blocks;
     for (const auto& [view, pose] : poses_) {
       PoseBlock b;
       const Eigen::Quaterniond q = pose.rotation.normalized();
-      b.q[0] = q.x(), b.q[1] = q.y(), b.q[2] = q.z(), b.q[3] = q.w();
-      for (int k = 0; k < 3; ++k) b.t[k] = pose.translation[k];
+      b.q()[0] = q.x(), b.q()[1] = q.y(), b.q()[2] = q.z(), b.q()[3] = q.w();
+      for (int k = 0; k < 3; ++k) b.t()[k] = pose.translation[k];
       blocks[view] = b;
     }
     std::vector<size_t> adjusted_tracks;
@@ -363,22 +377,20 @@ class PartBuilder {
           using Model = decltype(m);
           using Cost = PoseReprojectionCost<Model>;
           problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<Cost, 2, 4, 3, Model::kNumParams,
-                                              3>(
+              new ceres::AutoDiffCostFunction<Cost, 2, 7, Model::kNumParams, 3>(
                   new Cost(views_[o.view].keypoints[o.point], Weight(o))),
-              MakeLoss(options_.loss, options_.loss_scale_px), pose.q, pose.t,
+              MakeLoss(options_.loss, options_.loss_scale_px), pose.v,
               camera.params.data(), points_[track].data());
         });
       }
     }
     if (problem.NumResidualBlocks() == 0) return;
     for (auto& [view, block] : blocks) {
-      if (!problem.HasParameterBlock(block.q)) continue;
-      problem.SetManifold(block.q, new ceres::EigenQuaternionManifold);
-      if (!variable_views.count(view) || view == order_.front()) {
-        problem.SetParameterBlockConstant(block.q);
-        problem.SetParameterBlockConstant(block.t);
-      }
+      if (!problem.HasParameterBlock(block.v)) continue;
+      if (!variable_views.count(view) || view == order_.front())
+        problem.SetParameterBlockConstant(block.v);
+      else
+        problem.SetManifold(block.v, new PoseManifold);
     }
     HoldParameters(
         &problem, camera.params.data(), static_cast<int>(camera.params.size()),
@@ -387,10 +399,13 @@ class PartBuilder {
                           refine_camera && options_.refine_extra_params));
     AdjustmentReport report;
     const long points_before = CountPoints();
-    if (!SolveAndRecord(iterations, options_.num_threads, &problem, &report)) {
+    if (!SolveAndRecord(iterations, options_.num_threads, &problem, &report,
+                        function_tolerance)) {
       LogWarning("bundle adjustment did not converge (", report.termination,
                  "); keeping its last values");
     }
+    solver_iterations += report.iterations;
+    solver_seconds += report.solve_seconds;
     std::string error;
     if (refine_camera && camera.Check(&error) && camera.MeanFocalLength() > 0 &&
         camera.params != camera_.params) {
@@ -401,8 +416,9 @@ class PartBuilder {
     }
     for (const int view : variable) {
       const PoseBlock& b = blocks[view];
-      poses_[view] = Rigid3(Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]),
-                            Eigen::Vector3d(b.t[0], b.t[1], b.t[2]));
+      poses_[view] =
+          Rigid3(Eigen::Quaterniond(b.q()[3], b.q()[0], b.q()[1], b.q()[2]),
+                 Eigen::Vector3d(b.t()[0], b.t()[1], b.t()[2]));
     }
     // Points left with fewer than two usable observations are dropped (and
     // may be triangulated again later).
@@ -411,8 +427,9 @@ class PartBuilder {
         has_point_[track] = false;
     LogDebug("sfm: adjusted ", variable.size(), " of ", order_.size(),
              " images, ", problem.NumResidualBlocks(), " residuals, ",
-             report.iterations, " iterations (", report.termination, "); ",
-             points_before, " -> ", CountPoints(), " points");
+             report.iterations, " iterations in ", report.solve_seconds, " s (",
+             report.termination, "); ", points_before, " -> ", CountPoints(),
+             " points");
   }
 
   Camera camera_;
@@ -472,6 +489,12 @@ bool ImageQueueSfmOptions::Check(std::string* error) const {
     *error = StrCat("global growth ratio ", global_growth_ratio,
                     " must be 0 (off) or in (1, 100], final rounds ",
                     final_rounds, " in [1, 10]");
+    return false;
+  }
+  if (!(intermediate_function_tolerance > 0 &&
+        intermediate_function_tolerance < 1)) {
+    *error = StrCat("intermediate function tolerance ",
+                    intermediate_function_tolerance, " must be in (0, 1)");
     return false;
   }
   if (local_iterations < 1 || global_iterations < 1 || num_threads < 1) {
@@ -543,7 +566,7 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
         if ((registered = part.Register(view))) break;
       if (!registered) break;
     }
-    part.AdjustAll(options.final_rounds);
+    part.AdjustAll(options.final_rounds, kTightFunctionTolerance);
     // Images that failed may register against the adjusted structure.
     bool added = false;
     for (int view = start + 1; view < num_views; ++view)
@@ -551,9 +574,11 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
           part.VisiblePoints(view) >= options.min_common_points &&
           part.Register(view))
         added = true;
-    if (added) part.AdjustAll(options.final_rounds);
+    if (added) part.AdjustAll(options.final_rounds, kTightFunctionTolerance);
     summary.local_adjustments += part.local_adjustments;
     summary.global_adjustments += part.global_adjustments;
+    summary.solver_iterations += part.solver_iterations;
+    summary.adjustment_seconds += part.solver_seconds;
     if (part.NumRegistered() < options.min_part_images) continue;
     SfmPart result;
     result.name = std::to_string(summary.parts.size());

@@ -80,6 +80,11 @@ struct ImageQueueSfmOptions {
   // each part.
   double global_growth_ratio = 1.3;
   int final_rounds = 2;
+  // Local adjustments and the global ones while the part grows stop when
+  // an iteration changes the cost by less than this share of it; their
+  // poses are refined again later, so they need not converge as tightly
+  // as the final adjustments (1e-10).
+  double intermediate_function_tolerance = 1e-6;
   // Solver iterations of a local and of the global adjustment.
   int local_iterations = 20;
   int global_iterations = 50;
@@ -103,6 +108,8 @@ struct ImageQueueSfmSummary {
   long tracks = 0;                        // feature tracks (length >= 2)
   int local_adjustments = 0;
   int global_adjustments = 0;
+  long solver_iterations = 0;     // over all adjustments
+  double adjustment_seconds = 0;  // in the solver, over all adjustments
   double seconds = 0;
 };
 

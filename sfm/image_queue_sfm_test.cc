@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "sfm/solver_setup.h"
 
 namespace ento3d {
 namespace {
@@ -205,7 +206,9 @@ TEST(ImageQueueSfmTest, GlobalAdjustmentsAsThePartGrowsFixAWrongFocalEarly) {
     EXPECT_EQ(model.images().size(), 30u);
     error_deg[i] = MaxRotationErrorDeg(model, scene);
     focal_error[i] = std::abs(model.camera(1).MeanFocalLength() - 600);
-    if (i == 0) EXPECT_GT(summary.global_adjustments, 3);
+    if (i == 0) {
+      EXPECT_GT(summary.global_adjustments, 3);
+    }
   }
   // Measured: 0.04 vs 0.44 px and 0.018 vs 0.026 degrees.
   EXPECT_LT(focal_error[0], 0.5 * focal_error[1]);
@@ -215,6 +218,36 @@ TEST(ImageQueueSfmTest, GlobalAdjustmentsAsThePartGrowsFixAWrongFocalEarly) {
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
   EXPECT_NE(message.find("growth ratio"), std::string::npos);
+}
+
+TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
+  // Local and growing-part adjustments stop at a looser tolerance; the
+  // final ones are tight, so the model ends as accurate, with fewer solver
+  // iterations.
+  const SyntheticScene scene = MakeScene(ArcPoses(30, 4, -60), 3, 100, 6);
+  Camera wrong = TestCamera();
+  wrong.params[0] = 650;
+  ImageQueueSfmOptions loose, tight;
+  tight.intermediate_function_tolerance = kTightFunctionTolerance;
+  const ImageQueueSfmSummary a =
+      RunImageQueueSfm(wrong, scene.views, scene.pairs, loose);
+  const ImageQueueSfmSummary b =
+      RunImageQueueSfm(wrong, scene.views, scene.pairs, tight);
+  ASSERT_EQ(a.parts.size(), 1u);
+  ASSERT_EQ(b.parts.size(), 1u);
+  EXPECT_EQ(a.parts[0].reconstruction.images().size(), 30u);
+  const double loose_deg =
+      MaxRotationErrorDeg(a.parts[0].reconstruction, scene);
+  const double tight_deg =
+      MaxRotationErrorDeg(b.parts[0].reconstruction, scene);
+  EXPECT_LT(loose_deg, 0.05);
+  EXPECT_NEAR(loose_deg, tight_deg, 0.005);
+  EXPECT_LT(a.solver_iterations, b.solver_iterations);
+  ImageQueueSfmOptions bad;
+  bad.intermediate_function_tolerance = 0;
+  std::string message;
+  EXPECT_FALSE(bad.Check(&message));
+  EXPECT_NE(message.find("tolerance"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, RejectsBadInput) {

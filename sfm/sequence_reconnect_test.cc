@@ -44,6 +44,9 @@ TEST(SequenceSfmTest, ImagesShotOutOfOrderAreReconnected) {
   auto registered = [&](int reconnect_partners) {
     SequenceSfmOptions options;
     options.reconnect_partners = reconnect_partners;
+    // A window narrower than the swapped halves (11 images: the default
+    // of 10 would match every pair in file order already).
+    options.pairs.window = 4;
     const SequenceSfmSummary summary =
         RunSequenceSfm(files, folder, &camera, options);
     size_t images = 0;

@@ -17,12 +17,13 @@ ceres::LossFunction* MakeLoss(const std::string& name, double scale) {
   throw OptionError(StrCat("loss '", name, "': use cauchy, huber or none"));
 }
 
-ceres::Solver::Options MakeSolverOptions(int max_iterations, int num_threads) {
+ceres::Solver::Options MakeSolverOptions(int max_iterations, int num_threads,
+                                         double function_tolerance) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
   options.max_num_iterations = max_iterations;
   options.num_threads = num_threads;
-  options.function_tolerance = 1e-10;
+  options.function_tolerance = function_tolerance;
   options.gradient_tolerance = 1e-12;
   options.parameter_tolerance = 1e-10;
   options.minimizer_progress_to_stdout = false;
@@ -61,12 +62,14 @@ void HoldParameters(ceres::Problem* problem, double* block, int size,
 }
 
 bool SolveAndRecord(int max_iterations, int num_threads,
-                    ceres::Problem* problem, AdjustmentReport* report) {
+                    ceres::Problem* problem, AdjustmentReport* report,
+                    double function_tolerance) {
   report->residual_blocks = problem->NumResidualBlocks();
   const auto start = std::chrono::steady_clock::now();
   ceres::Solver::Summary summary;
-  ceres::Solve(MakeSolverOptions(max_iterations, num_threads), problem,
-               &summary);
+  ceres::Solve(
+      MakeSolverOptions(max_iterations, num_threads, function_tolerance),
+      problem, &summary);
   report->solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();

@@ -17,8 +17,12 @@ namespace ento3d {
 ceres::LossFunction* MakeLoss(const std::string& name, double scale);
 bool IsKnownLoss(const std::string& name);
 
-// Levenberg-Marquardt with a Schur complement (points eliminated first).
-ceres::Solver::Options MakeSolverOptions(int max_iterations, int num_threads);
+// Levenberg-Marquardt with a Schur complement (points eliminated first),
+// stopping when the cost changes by less than `function_tolerance` of it.
+constexpr double kTightFunctionTolerance = 1e-10;
+ceres::Solver::Options MakeSolverOptions(
+    int max_iterations, int num_threads,
+    double function_tolerance = kTightFunctionTolerance);
 
 // Indices of the camera parameters that stay fixed.
 std::vector<int> FixedCameraParams(const Camera& camera, bool refine_focal,
@@ -33,6 +37,7 @@ void HoldParameters(ceres::Problem* problem, double* block, int size,
 // Solves and records iterations, termination and time in `report`.
 // Returns whether the solution is usable.
 bool SolveAndRecord(int max_iterations, int num_threads,
-                    ceres::Problem* problem, AdjustmentReport* report);
+                    ceres::Problem* problem, AdjustmentReport* report,
+                    double function_tolerance = kTightFunctionTolerance);
 
 }  // namespace ento3d
