@@ -9,7 +9,7 @@
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
-//              [--window 4] [--max-features 4000] [--refine-given]
+//              [--window 10] [--max-features 4000] [--refine-given]
 //              [--growth 1.3] [--tolerance 1e-6]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
@@ -18,6 +18,8 @@
 //              and truth/poses.json) [--colmap-matcher sequential]
 // USFM_BENCH_PER_IMAGE=1 in the environment prints each image's errors.
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -170,10 +172,97 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   row->peak_mb = PeakMb(RUSAGE_SELF);
 }
 
+// Runs COLMAP's commands from a small process forked before the bench grew:
+// a child forked from the bench starts with the bench's resident set, which
+// then counts as the child's peak, so RUSAGE_CHILDREN of the bench itself
+// cannot tell COLMAP's peak memory.
+class CommandLauncher {
+ public:
+  CommandLauncher() {
+    int to_child[2], to_parent[2];
+    Require(pipe(to_child) == 0 && pipe(to_parent) == 0, "pipe failed");
+    pid_ = fork();
+    Require(pid_ >= 0, "fork failed");
+    if (pid_ == 0) {
+      close(to_child[1]);
+      close(to_parent[0]);
+      Serve(to_child[0], to_parent[1]);
+    }
+    close(to_child[0]);
+    close(to_parent[1]);
+    out_ = to_child[1];
+    in_ = to_parent[0];
+  }
+  ~CommandLauncher() {
+    close(out_);
+    close(in_);
+    waitpid(pid_, nullptr, 0);
+  }
+
+  // The command's exit status (as std::system returns it).
+  int Run(const std::string& command) {
+    Send(command);
+    return static_cast<int>(Receive());
+  }
+  // Peak resident set (MB) and user + system CPU seconds of the commands
+  // run so far.
+  double PeakMb() {
+    Send(kPeakQuery);
+    return Receive() / 1024.0;
+  }
+  double CpuSeconds() {
+    Send(kCpuQuery);
+    return Receive() * 1e-6;
+  }
+
+ private:
+  static constexpr const char* kPeakQuery = "#peak";
+  static constexpr const char* kCpuQuery = "#cpu";
+  [[noreturn]] static void Serve(int in, int out) {
+    while (true) {
+      size_t size = 0;
+      if (read(in, &size, sizeof(size)) != sizeof(size)) _exit(0);
+      std::string command(size, '\0');
+      for (size_t got = 0; got < size;) {
+        const ssize_t n = read(in, command.data() + got, size - got);
+        if (n <= 0) _exit(0);
+        got += n;
+      }
+      long answer;
+      rusage usage{};
+      getrusage(RUSAGE_CHILDREN, &usage);
+      if (command == kPeakQuery) {
+        answer = usage.ru_maxrss;
+      } else if (command == kCpuQuery) {
+        answer = (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) * 1000000L +
+                 usage.ru_utime.tv_usec + usage.ru_stime.tv_usec;
+      } else {
+        answer = std::system(command.c_str());
+      }
+      if (write(out, &answer, sizeof(answer)) != sizeof(answer)) _exit(1);
+    }
+  }
+  void Send(const std::string& command) {
+    const size_t size = command.size();
+    Require(write(out_, &size, sizeof(size)) == sizeof(size) &&
+                write(out_, command.data(), size) == static_cast<ssize_t>(size),
+            "command launcher: write failed");
+  }
+  long Receive() {
+    long answer = 0;
+    Require(read(in_, &answer, sizeof(answer)) == sizeof(answer),
+            "command launcher: read failed");
+    return answer;
+  }
+  pid_t pid_ = -1;
+  int out_ = -1, in_ = -1;
+};
+CommandLauncher* launcher = nullptr;
+
 void Colmap(const std::string& command) {
   const std::string full =
       "QT_QPA_PLATFORM=offscreen colmap " + command + " > /dev/null 2>&1";
-  Require(std::system(full.c_str()) == 0, "colmap failed: ", full);
+  Require(launcher->Run(full) == 0, "colmap failed: ", full);
 }
 
 void RunColmap(const Args& args, const bench::SequenceDataset& dataset,
@@ -186,7 +275,7 @@ void RunColmap(const Args& args, const bench::SequenceDataset& dataset,
     fs::create_directories(work / "sparse");
     const std::string db = (work / "database.db").string();
     auto start = Clock::now();
-    const double cpu = CpuSeconds(RUSAGE_CHILDREN);
+    const double cpu = launcher->CpuSeconds();
     Colmap("feature_extractor --database_path " + db + " --image_path " +
            images +
            " --ImageReader.single_camera 1 --SiftExtraction.use_gpu 0");
@@ -200,7 +289,7 @@ void RunColmap(const Args& args, const bench::SequenceDataset& dataset,
            " --output_path " + (work / "sparse").string());
     row->map_s.push_back(SecondsSince(stage));
     row->total_s.push_back(SecondsSince(start));
-    row->cpu_s.push_back(CpuSeconds(RUSAGE_CHILDREN) - cpu);
+    row->cpu_s.push_back(launcher->CpuSeconds() - cpu);
     std::vector<Reconstruction> models;
     for (const auto& entry : fs::directory_iterator(work / "sparse"))
       if (IsModelFolder(entry.path()))
@@ -213,7 +302,7 @@ void RunColmap(const Args& args, const bench::SequenceDataset& dataset,
         });
     Score(*largest, truth, row);
   }
-  row->peak_mb = PeakMb(RUSAGE_CHILDREN);
+  row->peak_mb = launcher->PeakMb();
 }
 
 void Print(const std::vector<Row>& rows) {
@@ -242,6 +331,8 @@ void Print(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CommandLauncher command_launcher;  // first, while the bench is small
+  launcher = &command_launcher;
   Args args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
