@@ -39,6 +39,7 @@ ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ent
 ento3d_add_test(sfm feature_repeatability SOURCES feature_repeatability_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm model_picture SOURCES model_picture_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm klt_matching SOURCES klt_matching_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm feature_tracks SOURCES feature_tracks_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm block_matching SOURCES block_matching_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm principal_component_points SOURCES principal_component_points_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)

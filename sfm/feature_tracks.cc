@@ -1,5 +1,8 @@
 #include "sfm/feature_tracks.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <iterator>
 #include <numeric>
 #include <unordered_map>
 
@@ -26,21 +29,52 @@ FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
     offset[v + 1] = offset[v] + points_per_view[v];
   std::vector<int> parent(offset[num_views]);
   std::iota(parent.begin(), parent.end(), 0);
-  for (const TrackMatches& pair : pairs) {
-    Require(pair.a >= 0 && pair.a < num_views && pair.b >= 0 &&
-                pair.b < num_views && pair.a != pair.b,
-            "matches name views ", pair.a, " and ", pair.b, " of ", num_views);
-    for (const auto& [i, j] : *pair.matches) {
-      Require(i >= 0 && i < points_per_view[pair.a] && j >= 0 &&
-                  j < points_per_view[pair.b],
-              "match (", i, ", ", j, ") between views ", pair.a, " and ",
-              pair.b, " names a point that does not exist");
-      const int ra = FindRoot(&parent, offset[pair.a] + i);
-      const int rb = FindRoot(&parent, offset[pair.b] + j);
-      if (ra != rb) parent[ra] = rb;
+  // views_of[root]: the sorted views of the root's set (empty: the set is
+  // the root alone, whose view is view_of[root]).
+  std::vector<int> view_of(offset[num_views]);
+  for (int v = 0; v < num_views; ++v)
+    std::fill(view_of.begin() + offset[v], view_of.begin() + offset[v + 1], v);
+  std::vector<std::vector<int>> views_of(offset[num_views]);
+  auto views = [&](int root) {
+    return views_of[root].empty() ? std::vector<int>{view_of[root]}
+                                  : views_of[root];
+  };
+  // Nearest pairs first: in a sequence they are the surest matches.
+  std::vector<const TrackMatches*> order;
+  for (const TrackMatches& pair : pairs) order.push_back(&pair);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto* x, const auto* y) {
+                     return std::abs(x->b - x->a) < std::abs(y->b - y->a);
+                   });
+  FeatureTracks result;
+  for (const TrackMatches* pair : order) {
+    Require(pair->a >= 0 && pair->a < num_views && pair->b >= 0 &&
+                pair->b < num_views && pair->a != pair->b,
+            "matches name views ", pair->a, " and ", pair->b, " of ",
+            num_views);
+    for (const auto& [i, j] : *pair->matches) {
+      Require(i >= 0 && i < points_per_view[pair->a] && j >= 0 &&
+                  j < points_per_view[pair->b],
+              "match (", i, ", ", j, ") between views ", pair->a, " and ",
+              pair->b, " names a point that does not exist");
+      const int ra = FindRoot(&parent, offset[pair->a] + i);
+      const int rb = FindRoot(&parent, offset[pair->b] + j);
+      if (ra == rb) continue;
+      const std::vector<int> va = views(ra), vb = views(rb);
+      std::vector<int> joined;
+      std::set_union(va.begin(), va.end(), vb.begin(), vb.end(),
+                     std::back_inserter(joined));
+      if (joined.size() < va.size() + vb.size()) {
+        // Two points of one image would share a track: this match, or
+        // one joined before it, is wrong; keep the nearer pairs' choice.
+        ++result.refused_matches;
+        continue;
+      }
+      parent[ra] = rb;
+      views_of[rb] = std::move(joined);
+      views_of[ra] = {};
     }
   }
-  FeatureTracks result;
   result.track_of.resize(num_views);
   for (int v = 0; v < num_views; ++v)
     result.track_of[v].assign(points_per_view[v], -1);

@@ -1,6 +1,7 @@
 // Feature tracks: chains of pairwise matches joined (union-find) into one
-// track per scene point. A track that would hold two points of one image is
-// cut to the first of them.
+// track per scene point. Matches of nearer pairs (|b - a|) join first, and a
+// match that would put two points of one image into a track is refused, so
+// that one wrong match does not chain two scene points into one track.
 #pragma once
 
 #include <utility>
@@ -17,6 +18,7 @@ struct FeatureTracks {
   std::vector<std::vector<TrackObservation>> tracks;  // length >= 2
   // track_of[view][point]: index into `tracks`, or -1.
   std::vector<std::vector<int>> track_of;
+  long refused_matches = 0;  // that would have joined two points of an image
 };
 
 struct TrackMatches {

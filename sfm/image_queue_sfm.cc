@@ -543,6 +543,9 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
 
   ImageQueueSfmSummary summary;
   summary.tracks = static_cast<long>(tracks.tracks.size());
+  summary.refused_track_matches = tracks.refused_matches;
+  LogDebug("sfm: ", tracks.tracks.size(), " tracks; ", tracks.refused_matches,
+           " matches refused that would join two points of an image");
   // available[v]: not in a part yet and not failed as a start.
   std::vector<bool> available(num_views, true);
   std::vector<bool> in_part(num_views, false);

@@ -106,6 +106,7 @@ struct ImageQueueSfmSummary {
   std::vector<SfmPart> parts;
   std::vector<std::string> unregistered;  // views in no part
   long tracks = 0;                        // feature tracks (length >= 2)
+  long refused_track_matches = 0;         // see FeatureTracks::refused_matches
   int local_adjustments = 0;
   int global_adjustments = 0;
   long solver_iterations = 0;     // over all adjustments
