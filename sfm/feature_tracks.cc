@@ -29,16 +29,10 @@ FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
     offset[v + 1] = offset[v] + points_per_view[v];
   std::vector<int> parent(offset[num_views]);
   std::iota(parent.begin(), parent.end(), 0);
-  // views_of[root]: the sorted views of the root's set (empty: the set is
-  // the root alone, whose view is view_of[root]).
-  std::vector<int> view_of(offset[num_views]);
-  for (int v = 0; v < num_views; ++v)
-    std::fill(view_of.begin() + offset[v], view_of.begin() + offset[v + 1], v);
+  // views_of[root]: the sorted views of the root's set.
   std::vector<std::vector<int>> views_of(offset[num_views]);
-  auto views = [&](int root) {
-    return views_of[root].empty() ? std::vector<int>{view_of[root]}
-                                  : views_of[root];
-  };
+  for (int v = 0; v < num_views; ++v)
+    for (int x = offset[v]; x < offset[v + 1]; ++x) views_of[x] = {v};
   // Nearest pairs first: in a sequence they are the surest matches.
   std::vector<const TrackMatches*> order;
   for (const TrackMatches& pair : pairs) order.push_back(&pair);
@@ -60,7 +54,8 @@ FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
       const int ra = FindRoot(&parent, offset[pair->a] + i);
       const int rb = FindRoot(&parent, offset[pair->b] + j);
       if (ra == rb) continue;
-      const std::vector<int> va = views(ra), vb = views(rb);
+      const std::vector<int>& va = views_of[ra];
+      const std::vector<int>& vb = views_of[rb];
       std::vector<int> joined;
       std::set_union(va.begin(), va.end(), vb.begin(), vb.end(),
                      std::back_inserter(joined));
@@ -72,7 +67,7 @@ FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
       }
       parent[ra] = rb;
       views_of[rb] = std::move(joined);
-      views_of[ra] = {};
+      views_of[ra] = std::vector<int>();  // frees it
     }
   }
   result.track_of.resize(num_views);
@@ -89,16 +84,13 @@ FeatureTracks BuildFeatureTracks(const std::vector<int>& points_per_view,
       groups[it->second].push_back({v, p});
     }
   }
+  // The joins refused above leave at most one point per image in a group.
   for (auto& group : groups) {
     if (group.size() < 2) continue;
-    std::vector<TrackObservation> track;
-    for (const TrackObservation& o : group)
-      if (track.empty() || track.back().view != o.view) track.push_back(o);
-    if (track.size() < 2) continue;
     const int id = static_cast<int>(result.tracks.size());
-    for (const TrackObservation& o : track)
+    for (const TrackObservation& o : group)
       result.track_of[o.view][o.point] = id;
-    result.tracks.push_back(std::move(track));
+    result.tracks.push_back(std::move(group));
   }
   return result;
 }
