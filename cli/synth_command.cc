@@ -26,7 +26,8 @@ struct SynthCommandOptions {
   bool with_masks = false;         // also write the true masks to masks/
   bool contact_sheet = false;      // report/contact_sheet.png, focus_stack.png
   bool force = false;              // write into a non-empty folder
-  int sequence = 0;  // > 0: a hand-held sequence of this many images
+  int sequence = 0;            // > 0: a hand-held sequence of this many images
+  std::string path = "orbit";  // the sequence's camera path
 };
 
 // "3x20" -> 3 tilts, 20 pans.
@@ -47,10 +48,12 @@ void ParseViews(const std::string& text, int* tilts, int* pans) {
                        ": expected TILTSxPANS, e.g. 3x20 (3 tilts, 20 pans)");
 }
 
-// A hand-held sequence around the specimen on a textured ground, for
-// `ento3d sfm`; only the image size, seed and folder options apply.
+// A hand-held or drone sequence (--path) over the specimen on a textured
+// ground, for `ento3d sfm`; only the image size, seed and folder options
+// apply.
 void RunSequenceCommand(const SynthCommandOptions& c) {
   SynthSequenceOptions options;
+  options.path.kind = ParseCameraPathKind(c.path);
   options.path.images = c.sequence;
   options.path.width = c.width;
   options.path.height = c.height;
@@ -141,11 +144,18 @@ void AddSynthCommand(CLI::App& app) {
                 "report/focus_stack.png (one view's slices)");
   cmd->add_option(
          "--sequence", options->sequence,
-         "Instead of the rig's views, render a hand-held sequence of this "
-         "many images circling the specimen on a textured, hilly ground "
-         "with pebbles (images/, truth/poses.json: input for ento3d sfm); "
+         "Instead of the rig's views, render a sequence of this many "
+         "images of the specimen on a textured, hilly ground with pebbles, "
+         "along --path (images/, truth/poses.json: input for ento3d sfm); "
          "--width, --height, --seed and --contact-sheet apply")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--path", options->path,
+                  "The sequence's camera path: orbit (around the specimen, "
+                  "looking at it) or overflight (two strips over the ground, "
+                  "looking down 25 degrees forward of the nadir, as a drone's "
+                  "survey)")
+      ->check(CLI::IsMember({"orbit", "overflight"}))
+      ->capture_default_str();
   cmd->add_flag("--force", options->force,
                 "Write into a non-empty folder, replacing files of the same "
                 "names (nothing else is removed)");

@@ -149,6 +149,18 @@ bool CameraPathOptions::Check(std::string* error) const {
   if (!(turns > 0 && turns <= 10)) {
     return Fail(error, StrCat("turns = ", turns, ": must lie in (0, 10]"));
   }
+  if (kind == CameraPathKind::kOverflight &&
+      (!(strip_length_mm > 0 && strip_length_mm <= 10000) || strips < 1 ||
+       strips > images ||
+       !(strip_spacing_mm >= 0 && strip_spacing_mm <= 2000) ||
+       !(pitch_deg >= 0 && pitch_deg <= 60))) {
+    return Fail(
+        error,
+        StrCat("over-flight of ", strips, " strips of ", strip_length_mm,
+               " mm, ", strip_spacing_mm, " mm apart, pitched ", pitch_deg,
+               " deg: need 1 to `images` strips, a length in (0, "
+               "10000], a spacing in [0, 2000] and a pitch in [0, 60]"));
+  }
   if (!(jitter_deg >= 0 && jitter_deg <= 20) ||
       !(jitter_mm >= 0 && jitter_mm <= orbit_radius_mm / 4)) {
     return Fail(error, StrCat("jitter ", jitter_deg, " deg, ", jitter_mm,
@@ -215,9 +227,34 @@ Camera MakePathCamera(const CameraPathOptions& options) {
   return camera;
 }
 
-std::vector<Rigid3> MakeCameraPath(const CameraPathOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw OptionError("camera path: " + error);
+std::string CameraPathKindName(CameraPathKind kind) {
+  return kind == CameraPathKind::kOverflight ? "overflight" : "orbit";
+}
+
+CameraPathKind ParseCameraPathKind(const std::string& name) {
+  if (name == "orbit") return CameraPathKind::kOrbit;
+  if (name == "overflight") return CameraPathKind::kOverflight;
+  throw OptionError("camera path '" + name + "': use orbit or overflight");
+}
+
+namespace {
+
+// The pose of a camera at `centre` whose optical axis is `forward` and whose
+// image x axis is `right` (both unit, orthogonal), turned by the hand-held
+// jitter.
+Rigid3 JitteredPose(const Eigen::Vector3d& centre,
+                    const Eigen::Vector3d& forward,
+                    const Eigen::Vector3d& right, double jitter_deg,
+                    SeededUniform* uniform) {
+  // Camera x right, y down, z forward.
+  Eigen::Matrix3d world_from_cam;
+  world_from_cam << right, forward.cross(right), forward;
+  world_from_cam = world_from_cam * SmallRotation(uniform, jitter_deg);
+  const Eigen::Matrix3d cam_from_world = world_from_cam.transpose();
+  return Rigid3(Eigen::Quaterniond(cam_from_world), -(cam_from_world * centre));
+}
+
+std::vector<Rigid3> OrbitPath(const CameraPathOptions& options) {
   SeededUniform uniform(options.seed, 0xca3);
   std::vector<Rigid3> poses;
   poses.reserve(options.images);
@@ -232,19 +269,63 @@ std::vector<Rigid3> MakeCameraPath(const CameraPathOptions& options) {
             options.height_mm + options.height_wave_mm *
                                     std::sin(options.height_waves * angle)) +
         options.jitter_mm * jitter;
-    // Camera x right, y down, z toward the specimen; world z is up.
+    // World z is up; the camera looks at the specimen, level.
     const Eigen::Vector3d forward = (-centre).normalized();
     const Eigen::Vector3d right =
         forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-    Eigen::Matrix3d world_from_cam;
-    world_from_cam << right, forward.cross(right), forward;
-    world_from_cam =
-        world_from_cam * SmallRotation(&uniform, options.jitter_deg);
-    const Eigen::Matrix3d cam_from_world = world_from_cam.transpose();
-    poses.emplace_back(Eigen::Quaterniond(cam_from_world),
-                       -(cam_from_world * centre));
+    poses.push_back(
+        JitteredPose(centre, forward, right, options.jitter_deg, &uniform));
   }
   return poses;
+}
+
+std::vector<Rigid3> OverflightPath(const CameraPathOptions& options) {
+  SeededUniform uniform(options.seed, 0xca4);
+  // One heading for the whole flight: pitched from straight down toward +x;
+  // the image's top looks ahead, its x axis to the right of the heading.
+  const double pitch = options.pitch_deg * kPi / 180.0;
+  const Eigen::Vector3d forward(std::sin(pitch), 0.0, -std::cos(pitch));
+  const Eigen::Vector3d right(0.0, -1.0, 0.0);
+  std::vector<Rigid3> poses;
+  poses.reserve(options.images);
+  for (int i = 0; i < options.images; ++i) {
+    // Images [first, next) fly strip s.
+    const int s =
+        static_cast<int>(int64_t(i) * options.strips / options.images);
+    const int first = static_cast<int>(
+        (int64_t(s) * options.images + options.strips - 1) / options.strips);
+    const int next = static_cast<int>(
+        (int64_t(s + 1) * options.images + options.strips - 1) /
+        options.strips);
+    const double along =
+        next - first > 1 ? double(i - first) / (next - first - 1) : 0.5;
+    // Even strips fly toward +x, odd ones back.
+    const double u = s % 2 == 0 ? along : 1.0 - along;
+    const double progress =
+        options.images > 1 ? double(i) / (options.images - 1) : 0.0;
+    const Eigen::Vector3d jitter(uniform(-1, 1), uniform(-1, 1),
+                                 uniform(-1, 1));
+    const Eigen::Vector3d centre =
+        Eigen::Vector3d(
+            (u - 0.5) * options.strip_length_mm,
+            (s - 0.5 * (options.strips - 1)) * options.strip_spacing_mm,
+            options.height_mm +
+                options.height_wave_mm *
+                    std::sin(2 * kPi * options.height_waves * progress)) +
+        options.jitter_mm * jitter;
+    poses.push_back(
+        JitteredPose(centre, forward, right, options.jitter_deg, &uniform));
+  }
+  return poses;
+}
+
+}  // namespace
+
+std::vector<Rigid3> MakeCameraPath(const CameraPathOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw OptionError("camera path: " + error);
+  return options.kind == CameraPathKind::kOverflight ? OverflightPath(options)
+                                                     : OrbitPath(options);
 }
 
 }  // namespace ento3d

@@ -48,6 +48,81 @@ TEST(CameraPathTest, CirclesTheSpecimenAndLooksAtIt) {
   EXPECT_NEAR(turned, 2 * 3.14159265358979, 0.05);  // once around
 }
 
+// Where the optical axis of `pose` meets the plane z = 0.
+Eigen::Vector3d AxisOnGround(const Rigid3& pose) {
+  const Eigen::Vector3d c = pose.Centre();
+  const Eigen::Vector3d axis =
+      pose.rotation.inverse() * Eigen::Vector3d::UnitZ();
+  return c - (c.z() / axis.z()) * axis;
+}
+
+TEST(CameraPathTest, OverflightFliesStripsOverTheGroundLookingDownAhead) {
+  CameraPathOptions o;
+  o.kind = CameraPathKind::kOverflight;
+  o.images = 60;
+  o.strips = 3;
+  const Camera camera = MakePathCamera(o);
+  const std::vector<Rigid3> poses = MakeCameraPath(o);
+  ASSERT_EQ(poses.size(), 60u);
+  const double pitch = o.pitch_deg * 3.14159265358979 / 180;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const Eigen::Vector3d c = poses[i].Centre();
+    // Strip i / 20, at its y, flown back and forth along x.
+    const int strip = static_cast<int>(i) / 20;
+    EXPECT_NEAR(c.y(), (strip - 1) * o.strip_spacing_mm, o.jitter_mm) << i;
+    EXPECT_LE(std::abs(c.x()), o.strip_length_mm / 2 + o.jitter_mm) << i;
+    EXPECT_GT(c.z(), o.height_mm - o.height_wave_mm - o.jitter_mm) << i;
+    // Looking down, pitched toward +x (within the hand-held jitter).
+    const Eigen::Vector3d axis =
+        poses[i].rotation.inverse() * Eigen::Vector3d::UnitZ();
+    EXPECT_NEAR(std::acos(-axis.z()), pitch, 0.06) << i;
+    EXPECT_GT(axis.x(), 0) << i;
+    if (i + 1 == poses.size()) continue;
+    const Eigen::Vector3d d = poses[i + 1].Centre() - c;
+    if ((i + 1) % 20 == 0) {
+      // The turn: the next strip starts beside this one's end.
+      EXPECT_NEAR(d.y(), o.strip_spacing_mm, 2 * o.jitter_mm) << i;
+      EXPECT_LT(std::abs(d.x()), 2 * o.jitter_mm) << i;
+    } else {
+      EXPECT_NEAR(std::abs(d.x()), o.strip_length_mm / 19, 2 * o.jitter_mm)
+          << i;
+      EXPECT_GT(d.x() * (strip % 2 == 0 ? 1 : -1), 0) << i;
+    }
+    // Consecutive images see the same ground: along a strip, this one's
+    // centre of view is inside the next image; at the turn, the ground
+    // halfway between their centres of view is inside both.
+    const Eigen::Vector3d seen =
+        (i + 1) % 20 == 0
+            ? 0.5 * (AxisOnGround(poses[i]) + AxisOnGround(poses[i + 1]))
+            : AxisOnGround(poses[i]);
+    for (const size_t k : {i, i + 1}) {
+      const Eigen::Vector3d in_cam = poses[k] * seen;
+      ASSERT_GT(in_cam.z(), 0) << i;
+      const Eigen::Vector2d xy =
+          camera.ImgFromCam(in_cam.head<2>() / in_cam.z());
+      EXPECT_TRUE(xy.x() > 0 && xy.x() < o.width && xy.y() > 0 &&
+                  xy.y() < o.height)
+          << i << " in " << k << ": " << xy.transpose();
+    }
+  }
+  // The flight passes over the specimen: some image sees the origin.
+  bool seen = false;
+  for (const Rigid3& pose : poses) {
+    const Eigen::Vector3d origin = pose.translation;
+    if (origin.z() <= 0) continue;
+    const Eigen::Vector2d xy = camera.ImgFromCam(origin.head<2>() / origin.z());
+    seen = seen ||
+           (xy.x() > 0 && xy.x() < o.width && xy.y() > 0 && xy.y() < o.height);
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_EQ(ParseCameraPathKind(CameraPathKindName(o.kind)), o.kind);
+  EXPECT_THROW(ParseCameraPathKind("spiral"), OptionError);
+  o.pitch_deg = 70;  // would look at the horizon
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_NE(error.find("pitch"), std::string::npos);
+}
+
 TEST(SequenceSceneTest, TheSpecimenStandsOnTexturedGroundSeenEdgeToEdge) {
   const Specimen scene = MakeSequenceScene(SmallScene());
   ASSERT_EQ(scene.primitives.back().name, "pebble_5");
@@ -62,27 +137,35 @@ TEST(SequenceSceneTest, TheSpecimenStandsOnTexturedGroundSeenEdgeToEdge) {
   ASSERT_NE(ground, nullptr);
   // Flat under the specimen, at its lowest point (the tarsi).
   for (const Eigen::Vector3f& v : ground->mesh.vertices)
-    if (v.head<2>().norm() < 5) EXPECT_NEAR(v.z(), lowest_specimen, 0.02f);
+    if (v.head<2>().norm() < 5) {
+      EXPECT_NEAR(v.z(), lowest_specimen, 0.02f);
+    }
 
-  CameraPathOptions path;
-  path.images = 4;
-  path.width = 96;
-  path.height = 72;
-  const Camera camera = MakePathCamera(path);
   RenderOptions render;
   render.supersampling = 1;
   const SpecimenRenderer renderer(scene, render);
-  for (const Rigid3& pose : MakeCameraPath(path)) {
-    const RenderedView view = renderer.Render(camera, pose);
-    // No background anywhere: the ground fills the frame.
-    EXPECT_EQ(cv::countNonZero(view.mask), view.mask.rows * view.mask.cols);
-    // Textured: neighbouring pixels differ clearly.
-    cv::Mat grey, laplacian;
-    cv::cvtColor(view.color, grey, cv::COLOR_RGB2GRAY);
-    cv::Laplacian(grey, laplacian, CV_32F);
-    cv::Scalar mean, stddev;
-    cv::meanStdDev(laplacian, mean, stddev);
-    EXPECT_GT(stddev[0], 0.02);
+  // Both paths, the over-flight's first and last images at its far ends.
+  for (const CameraPathKind kind :
+       {CameraPathKind::kOrbit, CameraPathKind::kOverflight}) {
+    CameraPathOptions path;
+    path.kind = kind;
+    path.images = 4;
+    // Large enough that the ground's dots, seen from above, are resolved.
+    path.width = 160;
+    path.height = 120;
+    const Camera camera = MakePathCamera(path);
+    for (const Rigid3& pose : MakeCameraPath(path)) {
+      const RenderedView view = renderer.Render(camera, pose);
+      // No background anywhere: the ground fills the frame.
+      EXPECT_EQ(cv::countNonZero(view.mask), view.mask.rows * view.mask.cols);
+      // Textured: neighbouring pixels differ clearly.
+      cv::Mat grey, laplacian;
+      cv::cvtColor(view.color, grey, cv::COLOR_RGB2GRAY);
+      cv::Laplacian(grey, laplacian, CV_32F);
+      cv::Scalar mean, stddev;
+      cv::meanStdDev(laplacian, mean, stddev);
+      EXPECT_GT(stddev[0], 0.02);
+    }
   }
 }
 
