@@ -20,6 +20,9 @@
 #include <set>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
+#include "core/logging.h"
 #include "mesh/internal/surface_tools.h"
 
 namespace ento3d::internal {
@@ -49,12 +52,38 @@ std::vector<char> OutsideBehind(const SurfaceMesh& sm) {
   return outside;
 }
 
+// How well one axis explains the faces' normals, either sign: the largest
+// eigenvalue of their area-weighted scatter over its trace (1 for a plane,
+// 1/2 for a half-tube or a whole one, 1/3 for a sphere).
+double NormalFlatness(const SurfaceMesh& sm, const std::vector<Face>& faces) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (Face f : faces) {
+    const Vector3 n = PMP::compute_face_normal(f, sm);
+    const Eigen::Vector3d e(n.x(), n.y(), n.z());
+    scatter += PMP::face_area(f, sm) * e * e.transpose();
+  }
+  const double trace = scatter.trace();
+  if (!(trace > 0)) return 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(
+      scatter, Eigen::EigenvaluesOnly);
+  return solver.eigenvalues()(2) / trace;
+}
+
 // What the closing does with a face.
 enum RegionKind : char {
   kSurface = 0,   // left as it is
   kMembrane = 1,  // on a sheet seen from both sides: made two-sided
   kFold = 2,      // on a region folded inside out: turned around
 };
+
+// Pieces of surface smaller than this, left between folds and membranes,
+// go with the region around them (AbsorbSmallIslands), and what the cuts
+// still leave that small is dropped: once its opening was filled, each
+// became a closed pillow of zero volume counting its area twice more. On
+// the 1600 px DAISY mesh of the synthetic specimen such pieces were 10,500
+// of its 10,600 components. Every component before the closing is far
+// larger: the repair removes those under 1 % of the largest.
+constexpr size_t kMinPieceFaces = 64;
 
 // Per face, a RegionKind. Regions are connected `outside` faces. Those
 // connected to a border edge are membranes where enough of their vertices
@@ -66,6 +95,12 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
                             const std::vector<char>& outside,
                             const std::set<Point3>& seen_from_behind) {
   constexpr double kMinBehindFraction = 0.25;
+  // A membrane is a sheet: its face normals (either sign) share one axis. A
+  // leg's open half-tube, whose vertices are also seen from both sides where
+  // it is partly folded, spreads them around half a circle (flatness about
+  // 0.5); doubling those made 6 of the 1600 px DAISY mesh's 40 mm^2 of legs
+  // two-sided.
+  constexpr double kMinSheetFlatness = 0.75;
   std::vector<char> membrane(sm.num_faces(), kSurface);
   std::vector<char> visited(sm.num_faces(), 0);
   // Grows the region of `seed` and marks its faces with its kind, from its
@@ -95,10 +130,14 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
     const double fraction = double(behind) / vertices.size();
     // Seen almost only from behind: a fold turned the part inside out.
     char kind = kSurface;
-    if (fraction > 1.0 - kMinBehindFraction)
+    if (fraction > 1.0 - kMinBehindFraction) {
       kind = kFold;
-    else if (on_border && fraction >= kMinBehindFraction)
-      kind = kMembrane;
+    } else if (on_border && fraction >= kMinBehindFraction) {
+      const double flatness = NormalFlatness(sm, region);
+      LogDebug("closing: sheet candidate of ", region.size(), " faces, ",
+               fraction, " seen from behind, flatness ", flatness);
+      if (flatness >= kMinSheetFlatness) kind = kMembrane;
+    }
     if (kind != kSurface)
       for (Face f : region) membrane[f.idx()] = kind;
   };
@@ -110,6 +149,38 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
   for (Face f : sm.faces())
     if (outside[f.idx()] && !visited[f.idx()]) classify(f, false);
   return membrane;
+}
+
+// Connected surface faces fewer than kMinPieceFaces, bordered by membrane or
+// fold faces, take the kind most of their neighbours have: a few faces of a
+// wing whose rays met the surface stay on the wing (both sides counted, as
+// the wing's), a few unturned faces inside a fold turn with it (no hole).
+void AbsorbSmallIslands(const SurfaceMesh& sm, std::vector<char>* kind) {
+  std::vector<char> visited(sm.num_faces(), 0);
+  for (Face seed : sm.faces()) {
+    if ((*kind)[seed.idx()] != kSurface || visited[seed.idx()]) continue;
+    std::vector<Face> island = {seed}, stack = {seed};
+    visited[seed.idx()] = 1;
+    size_t membrane_edges = 0, fold_edges = 0;
+    while (!stack.empty()) {
+      const Face f = stack.back();
+      stack.pop_back();
+      for (Halfedge h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+        const Face g = sm.face(sm.opposite(h));
+        if (g == SurfaceMesh::null_face()) continue;
+        if ((*kind)[g.idx()] == kMembrane) ++membrane_edges;
+        if ((*kind)[g.idx()] == kFold) ++fold_edges;
+        if ((*kind)[g.idx()] != kSurface || visited[g.idx()]) continue;
+        visited[g.idx()] = 1;
+        island.push_back(g);
+        stack.push_back(g);
+      }
+    }
+    if (island.size() >= kMinPieceFaces || membrane_edges + fold_edges == 0)
+      continue;
+    const char absorbed = membrane_edges >= fold_edges ? kMembrane : kFold;
+    for (Face f : island) (*kind)[f.idx()] = absorbed;
+  }
 }
 
 // The membrane faces and a reversed copy, sharing the vertices on the
@@ -180,6 +251,11 @@ SurfaceMesh Reversed(const SurfaceMesh& sm, const std::vector<char>& kind) {
   PMP::orient_polygon_soup(points, polygons);
   SurfaceMesh out;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, out);
+  // A crumple of a few faces is noise, not a part turned inside out: its
+  // opening in the surface is filled like any small hole, and keeping it
+  // too (closed by filling its own opening) counted its area three times.
+  PMP::keep_large_connected_components(out, kMinPieceFaces);
+  out.collect_garbage();
   return out;
 }
 
@@ -198,8 +274,9 @@ void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
   *stats = CloseStats();
   sm->collect_garbage();
   if (CGAL::is_closed(*sm) || sm->is_empty()) return;
-  const std::vector<char> membrane =
+  std::vector<char> membrane =
       Membranes(*sm, OutsideBehind(*sm), seen_from_behind);
+  AbsorbSmallIslands(*sm, &membrane);
   SurfaceMesh sheet, folds;
   std::vector<Face> doomed;
   for (Face f : sm->faces()) {
@@ -217,6 +294,7 @@ void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
     if (stats->fold_faces > 0) folds = Reversed(*sm, membrane);
     for (Face f : doomed) CGAL::Euler::remove_face(sm->halfedge(f), *sm);
     PMP::duplicate_non_manifold_vertices(*sm);
+    PMP::keep_large_connected_components(*sm, kMinPieceFaces);
     sm->collect_garbage();
     if (!folds.is_empty()) CGAL::copy_face_graph(folds, *sm);
   }

@@ -30,7 +30,9 @@ struct MeshRepairOptions {
   // specimen (bench/mesh_quality_bench
   // --close-fraction): from true depth the mesh comes out closed with area
   // -0.9 % and volume -0.95 % of the truth (open, area -16 %, without); from
-  // the DAISY cloud area +2.8 % (-11.8 % without), still open (noise islands).
+  // the DAISY cloud area +1.65 % (-11.8 % without), still open: 48 holes
+  // longer than the bound, the longest 64 mm. Filling all of them
+  // (--close-fraction 3) closes it, at area +9.3 % and volume -3.0 %.
   // A filled hole is a guess at unseen surface: the summary counts them.
   double close_max_hole_fraction = 0.1;
 

@@ -225,6 +225,39 @@ TEST(MeshRepair, MembraneSeenFromBothSidesIsClosedWithoutVolume) {
   EXPECT_FALSE(MeasureMesh(cap).has_volume);
 }
 
+// A leg's open half-tube whose vertices are seen from both sides (a leg
+// partly folded by the surface reconstruction) is no membrane: doubling it
+// inflated the legs. The flat sheet beside it, seen the same way, is one.
+TEST(MeshRepair, HalfTubeSeenFromBothSidesIsNoMembrane) {
+  TriangleMesh mesh = SphereAndSheet(true);
+  constexpr int kSegments = 24, kRings = 40;
+  const int base = static_cast<int>(mesh.vertices.size());
+  // Half a cylinder of radius 0.5 along x at y = 4, open toward -z.
+  for (int r = 0; r <= kRings; ++r) {
+    for (int s = 0; s <= kSegments; ++s) {
+      const double a = M_PI * s / kSegments;
+      const Eigen::Vector3f radial(0.0f, std::cos(a), std::sin(a));
+      mesh.vertices.push_back(Eigen::Vector3f(-2.0f + 4.0f * r / kRings, 4, 0) +
+                              0.5f * radial);
+      mesh.normals.push_back((r + s) % 2 == 0 ? radial : -radial);
+    }
+  }
+  for (int r = 0; r < kRings; ++r) {
+    for (int s = 0; s < kSegments; ++s) {
+      const int a = base + r * (kSegments + 1) + s;
+      const int b = a + kSegments + 1;
+      mesh.faces.emplace_back(a, a + 1, b);
+      mesh.faces.emplace_back(a + 1, b + 1, b);
+    }
+  }
+  MeshRepairOptions options;
+  options.close_max_hole_fraction = 1.0;
+  MeshRepairSummary summary;
+  RepairMesh(mesh, options, &summary);
+  // The sheet's 800 faces only, not the tube's 1920.
+  EXPECT_EQ(summary.membrane_faces, 800u) << summary.Report();
+}
+
 // A flat annulus (radii 1 to 4 at z = 0, seen from above) from whose inner
 // rim a tube (radius 1) hangs down to z = -3, seen from outside: a leg
 // under a plate. Oriented consistently with the annulus' top, the tube's

@@ -25,15 +25,16 @@ struct CloseStats {
 // quarter and three quarters of the vertices are in `seen_from_behind`
 // (points whose normal, facing the view that saw it, points against the
 // surface's): a sheet seen from one side only (a cap, a bowl) may hide a
-// volume and stays open. A region seen from behind at more than three
-// quarters of its vertices is a part the surface reconstruction folded
-// inside out (a leg joined to the body at its root: orienting the whole
-// component cannot turn it), not a sheet (doubling those inflated the legs
-// by a third): it is cut off, reversed, and its openings are filled with
-// the other holes. On the 1600 px DAISY cloud of the synthetic specimen
-// (mesh_quality_bench) this took the legs' inside-out share from 78 % to
-// 10 %, at +1.6 % of total area (the filled cuts). Folds are also found in
-// regions without a border (a part turned inside out within a closed
+// volume and stays open; and only regions whose face normals share one axis
+// (a half-tube seen from both sides is a partly folded leg, not a wing). A
+// region seen from behind at more than three quarters of its vertices is a part
+// the surface reconstruction folded inside out (a leg joined to the body at its
+// root: orienting the whole component cannot turn it), not a sheet (doubling
+// those inflated the legs by a third): it is cut off, reversed, and its
+// openings are filled with the other holes. On the 1600 px DAISY cloud of the
+// synthetic specimen (mesh_quality_bench) this took the legs' inside-out share
+// from 78 % to 10 %, at +1.6 % of total area (the filled cuts). Folds are also
+// found in regions without a border (a part turned inside out within a closed
 // stretch: there one antenna of that cloud's mesh was, 49.8 % of the
 // antennae inside out, 2.1 % since). Each
 // membrane becomes a separate closed component of zero volume (the sheet and a
