@@ -9,7 +9,8 @@
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
-//              [--window 10] [--max-features 4000] [--refine-given]
+//              [--window 10] [--max-features 4000] [--root-sift]
+//              [--refine-given]
 //              [--growth 1.3] [--tolerance 1e-6]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
@@ -64,6 +65,7 @@ struct Args {
   bool blocks = false;   // ... or by block matching
   int window = 0;        // pairs.window (0: the default)
   int max_features = 0;  // features.max_features (0: the default)
+  bool root_sift = FeatureOptions().root_sift;
   // A given calibration is held fixed unless this is set (refining fx and
   // fy of a PINHOLE camera apart drifts their ratio).
   bool refine_given = false;
@@ -77,6 +79,8 @@ struct Row {
   size_t images = 0, registered = 0, points = 0, parts = 0, keys = 0;
   double reprojection_px = 0, rotation_mean_deg = NAN, rotation_max_deg = NAN;
   double rotation_median_deg = NAN, centre_median_mm = NAN, centre_max_mm = NAN;
+  // Self-calibration: the model's mean focal length against the truth's.
+  double focal_error_pct = NAN;
   std::vector<double> extract_s, match_s, map_s, total_s, key_s;
   std::vector<double> cpu_s;  // user + system CPU seconds of the whole run
   double peak_mb = 0;
@@ -109,6 +113,11 @@ void Score(const Reconstruction& model, const Reconstruction* truth, Row* row) {
   row->rotation_median_deg = metrics.rotation_deg.median;
   row->centre_median_mm = metrics.centre_mm.median;
   row->centre_max_mm = metrics.centre_mm.max;
+  if (!model.cameras().empty() && !truth->cameras().empty()) {
+    const double f = model.cameras().begin()->second.MeanFocalLength();
+    const double t = truth->cameras().begin()->second.MeanFocalLength();
+    row->focal_error_pct = 100.0 * (f - t) / t;
+  }
   if (std::getenv("USFM_BENCH_PER_IMAGE"))
     for (const ImagePoseError& e : metrics.images)
       std::fprintf(stderr, "per image: %s rotation %.3f deg centre %.2f mm\n",
@@ -140,6 +149,7 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   options.block_match_consecutive = args.blocks;
   if (args.window > 0) options.pairs.window = args.window;
   if (args.max_features > 0) options.features.max_features = args.max_features;
+  options.features.root_sift = args.root_sift;
   if (camera && !args.refine_given)
     options.sfm.refine_focal_length = options.sfm.refine_extra_params = false;
   if (args.growth >= 0) options.sfm.global_growth_ratio = args.growth;
@@ -309,17 +319,19 @@ void Print(const std::vector<Row>& rows) {
   std::printf(
       "\n| method | images | keys | registered | parts | points | reproj px | "
       "rot median deg | rot mean deg | rot max deg | centre median mm | "
-      "centre max mm | extract s | key images s | match s | map s | total s | "
+      "centre max mm | focal err %% | extract s | key images s | match s | map "
+      "s | total s | "
       "CPU s | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      "---|---|---|---|---|---|\n");
+      "---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     std::printf(
         "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.4f | %.4f | %.4f | "
-        "%.2f | %.2f | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
+        "%.2f | %.2f | %+.3f | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f | %.0f "
+        "|\n",
         r.method.c_str(), r.images, r.keys ? r.keys : r.images, r.registered,
         r.parts, r.points, r.reprojection_px, r.rotation_median_deg,
         r.rotation_mean_deg, r.rotation_max_deg, r.centre_median_mm,
-        r.centre_max_mm, Median(r.extract_s),
+        r.centre_max_mm, r.focal_error_pct, Median(r.extract_s),
         r.key_s.empty() ? 0.0 : Median(r.key_s), Median(r.match_s),
         Median(r.map_s), Median(r.total_s), Median(r.cpu_s), r.peak_mb);
   std::printf(
@@ -363,6 +375,8 @@ int main(int argc, char** argv) {
       args.max_features = std::stoi(next());
     else if (a == "--window")
       args.window = std::stoi(next());
+    else if (a == "--root-sift")
+      args.root_sift = true;
     else if (a == "--refine-given")
       args.refine_given = true;
     else if (a == "--growth")
@@ -410,8 +424,8 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     Row ours;
     ours.method =
-        std::string("ento3d sfm (sift") + (args.klt ? " + klt" : "") +
-        (args.blocks ? " + blocks" : "") +
+        std::string("ento3d sfm (") + (args.root_sift ? "rootsift" : "sift") +
+        (args.klt ? " + klt" : "") + (args.blocks ? " + blocks" : "") +
         (args.key_images.empty() ? "" : ", " + args.key_images + " keys") +
         ", queue 15/6" +
         (camera ? (args.refine_given ? ", given K refined)" : ", given K)")

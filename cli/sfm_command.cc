@@ -182,6 +182,9 @@ void AddSfmCommand(CLI::App& app) {
   cmd->add_option("--max-features", s.features.max_features,
                   "Most features per image")
       ->capture_default_str();
+  cmd->add_flag("--root-sift", s.features.root_sift,
+                "RootSIFT descriptors (square roots of L1-normalised "
+                "histograms, as COLMAP) instead of L2-normalised ones");
   cmd->add_flag("--klt", s.track_consecutive,
                 "Match consecutive images by KLT tracking (video-like "
                 "sequences with small motion)");

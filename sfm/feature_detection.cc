@@ -109,6 +109,16 @@ void NormaliseRows(cv::Mat* rows) {
   }
 }
 
+// Square roots of the L1-normalised rows (non-negative histograms): unit
+// length in L2.
+void RootNormaliseRows(cv::Mat* rows) {
+  for (int r = 0; r < rows->rows; ++r) {
+    cv::Mat row = rows->row(r);
+    const double sum = cv::norm(row, cv::NORM_L1);
+    if (sum > 1e-12) cv::sqrt(row / sum, row);
+  }
+}
+
 }  // namespace
 
 FeatureDetector ParseFeatureDetector(const std::string& name) {
@@ -208,7 +218,10 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
     return features;
   }
   features.descriptors.convertTo(features.descriptors, CV_32F);
-  NormaliseRows(&features.descriptors);
+  if (options.root_sift)
+    RootNormaliseRows(&features.descriptors);
+  else
+    NormaliseRows(&features.descriptors);
   if (options.add_hog) {
     cv::Mat hog = HogDescriptors(gray, features.keypoints);
     NormaliseRows(&hog);

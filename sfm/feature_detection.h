@@ -42,6 +42,14 @@ struct FeatureOptions {
   double sift_contrast_threshold = 0.02;
   // Descriptor support diameter (pixels) for corner detectors without scale.
   double corner_size_px = 6.0;
+  // RootSIFT (Arandjelovic and Zisserman 2012, as COLMAP normalises its
+  // SIFT): the gradient histograms are L1-normalised and square-rooted, so
+  // that L2 distance compares them as the Hellinger kernel does and a few
+  // large bins (an edge) weigh less; otherwise L2-normalised. Off: on three
+  // synthetic 120-image orbits (bench/usfm_bench) it gave mean rotation
+  // errors of 0.0114 / 0.0109 / 0.0131 degrees against 0.0096 / 0.0104 /
+  // 0.0138 without.
+  bool root_sift = false;
 
   bool Check(std::string* error) const;
 };
@@ -51,7 +59,8 @@ struct ImageFeatures {
   // 0, 0), strongest first; `size` is the support diameter, `response` the
   // detector score.
   std::vector<cv::KeyPoint> keypoints;
-  // One CV_32F row per keypoint, unit length (L2 matching).
+  // One CV_32F row per keypoint, unit length (L2 matching); with root_sift,
+  // non-negative square roots of L1-normalised histograms.
   cv::Mat descriptors;
 };
 

@@ -169,6 +169,31 @@ TEST(FeatureDetectionTest, SiftPointsSitOnTheirBlobs) {
   EXPECT_NEAR(mean_offset.y, 0.0, 0.06);
 }
 
+TEST(FeatureDetectionTest, RootSiftIsTheSquareRootOfTheL1NormalisedHistogram) {
+  const cv::Mat image = TexturedImage(240, 180, 3);
+  FeatureOptions rooted;
+  rooted.root_sift = true;
+  const ImageFeatures l2 = DetectFeatures(image, FeatureOptions{});
+  const ImageFeatures root = DetectFeatures(image, rooted);
+  ASSERT_GT(l2.keypoints.size(), 50u);
+  ASSERT_EQ(root.descriptors.size(), l2.descriptors.size());
+  double largest_difference = 0;
+  for (int r = 0; r < l2.descriptors.rows; ++r) {
+    const cv::Mat a = l2.descriptors.row(r), b = root.descriptors.row(r);
+    EXPECT_NEAR(cv::norm(a), 1.0, 1e-5);
+    EXPECT_NEAR(cv::norm(b), 1.0, 1e-5);
+    const double sum = cv::norm(a, cv::NORM_L1);
+    for (int c = 0; c < a.cols; ++c) {
+      ASSERT_GE(b.at<float>(0, c), 0.0f);
+      EXPECT_NEAR(b.at<float>(0, c), std::sqrt(a.at<float>(0, c) / sum), 1e-5);
+      largest_difference =
+          std::max(largest_difference,
+                   double(std::abs(a.at<float>(0, c) - b.at<float>(0, c))));
+    }
+  }
+  EXPECT_GT(largest_difference, 0.05);  // not the same descriptor
+}
+
 TEST(FeatureDetectionTest, RejectsBadInput) {
   FeatureOptions options;
   EXPECT_THROW(DetectFeatures(cv::Mat(), options), Error);
