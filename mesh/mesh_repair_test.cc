@@ -320,6 +320,42 @@ TEST(MeshRepair, FoldedTubeIsTurnedOutward) {
 // antenna joined to the head through a fold, its tip closed by the hole
 // filling): a sphere of radius 1 with its faces pointing at its centre, seen
 // from outside, beside an open sheet (so the surface is not closed).
+// A few faces of a wing whose rays meet some surface from behind are not
+// "outside", yet they belong to the wing: a 2 x 2 sheet at z = 0 facing up,
+// seen from both sides, over a small closed part turned inside out (so the
+// rays of the sheet's middle meet its back). The island goes with the
+// membrane around it instead of staying a few faces of one-sided surface.
+TEST(MeshClose, SmallIslandInAMembraneStaysOnIt) {
+  TriangleMesh mesh = testing::IcoSphere(2);
+  for (Eigen::Vector3f& v : mesh.vertices)
+    v = 0.2f * v + Eigen::Vector3f(0, 0, -0.5f);
+  for (Eigen::Vector3i& f : mesh.faces) std::swap(f[1], f[2]);
+  constexpr int kN = 21;
+  const int base = static_cast<int>(mesh.vertices.size());
+  std::set<internal::Point3> behind;
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i < kN; ++i) {
+      const float x = -1.0f + 2.0f * i / (kN - 1),
+                  y = -1.0f + 2.0f * j / (kN - 1);
+      mesh.vertices.emplace_back(x, y, 0.0f);
+      if ((i + j) % 2 == 1) behind.insert(internal::Point3(x, y, 0.0));
+    }
+  }
+  for (int j = 0; j + 1 < kN; ++j) {
+    for (int i = 0; i + 1 < kN; ++i) {
+      const int a = base + j * kN + i;
+      mesh.faces.emplace_back(a, a + 1, a + kN + 1);
+      mesh.faces.emplace_back(a, a + kN + 1, a + kN);
+    }
+  }
+  internal::SurfaceMesh sm = internal::ToSurfaceMesh(mesh);
+  internal::CloseStats stats;
+  internal::CloseSurface(behind, /*max_hole_mm=*/0.0, &sm, &stats);
+  // All 800 faces of the sheet, the island's included.
+  EXPECT_EQ(stats.membrane_faces, 800u);
+  EXPECT_EQ(stats.holes_left, 0u);
+}
+
 TEST(MeshClose, FoldWithoutABorderIsTurnedOutward) {
   const TriangleMesh sphere = testing::IcoSphere(3);
   TriangleMesh mesh = sphere;
