@@ -9,9 +9,9 @@
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
-//              [--window 10] [--max-features 4000] [--root-sift]
+//              [--window 10] [--max-features 8000] [--root-sift]
 //              [--refine-given]
-//              [--growth 1.3] [--tolerance 1e-6]
+//              [--growth 1.6] [--tolerance 1e-4]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)

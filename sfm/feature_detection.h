@@ -21,8 +21,11 @@ std::string FeatureDetectorName(FeatureDetector detector);
 struct FeatureOptions {
   // Which detector finds the points.
   FeatureDetector detector = FeatureDetector::kSift;
-  // Most points kept per image (strongest first).
-  int max_features = 4000;
+  // Most points kept per image (strongest first). 8000, near COLMAP's
+  // 8192: on three synthetic 120-image orbits (bench/usfm_bench) the mean
+  // rotation errors were 0.0093 / 0.0087 / 0.0107 degrees against 0.0096 /
+  // 0.0104 / 0.0138 with 4000, for 1.6x the observations.
+  int max_features = 8000;
   // Append a HOG descriptor to each point's descriptor (mixed features).
   bool add_hog = false;
   // Weight of the HOG part against the main descriptor (both unit length).
@@ -46,9 +49,9 @@ struct FeatureOptions {
   // SIFT): the gradient histograms are L1-normalised and square-rooted, so
   // that L2 distance compares them as the Hellinger kernel does and a few
   // large bins (an edge) weigh less; otherwise L2-normalised. Off: on three
-  // synthetic 120-image orbits (bench/usfm_bench) it gave mean rotation
-  // errors of 0.0114 / 0.0109 / 0.0131 degrees against 0.0096 / 0.0104 /
-  // 0.0138 without.
+  // synthetic 120-image orbits (bench/usfm_bench, 4000 features) it gave
+  // mean rotation errors of 0.0114 / 0.0109 / 0.0131 degrees against
+  // 0.0096 / 0.0104 / 0.0138 without.
   bool root_sift = false;
 
   bool Check(std::string* error) const;

@@ -77,14 +77,17 @@ struct ImageQueueSfmOptions {
   // A global adjustment (intrinsics included) runs whenever the part has
   // grown by this factor since the last one (from 8 images on; 0: only at
   // the end), and `final_rounds` of global adjustment and triangulation end
-  // each part.
-  double global_growth_ratio = 1.3;
+  // each part. 1.6 rather than COLMAP's 1.1-1.3: with 8000 features per
+  // image the global adjustments dominate the mapper's time, and on three
+  // synthetic 120-image orbits (bench/usfm_bench, with the tolerance below)
+  // 1.6 gave the same rotation errors as 1.3 at 0.5-0.9x the mapping time.
+  double global_growth_ratio = 1.6;
   int final_rounds = 2;
   // Local adjustments and the global ones while the part grows stop when
   // an iteration changes the cost by less than this share of it; their
   // poses are refined again later, so they need not converge as tightly
   // as the final adjustments (1e-10).
-  double intermediate_function_tolerance = 1e-6;
+  double intermediate_function_tolerance = 1e-4;
   // Solver iterations of a local and of the global adjustment.
   int local_iterations = 20;
   int global_iterations = 50;
