@@ -98,8 +98,8 @@ std::vector<char> Membranes(const SurfaceMesh& sm,
   // A membrane is a sheet: its face normals (either sign) share one axis. A
   // leg's open half-tube, whose vertices are also seen from both sides where
   // it is partly folded, spreads them around half a circle (flatness about
-  // 0.5); doubling those made 6 of the 1600 px DAISY mesh's 40 mm^2 of legs
-  // two-sided.
+  // 0.5; the wings of the 1600 px DAISY mesh are 0.85). Doubling those made
+  // 6 mm^2 of that mesh's legs two-sided (the true legs have 40 mm^2).
   constexpr double kMinSheetFlatness = 0.75;
   std::vector<char> membrane(sm.num_faces(), kSurface);
   std::vector<char> visited(sm.num_faces(), 0);

@@ -26,7 +26,10 @@ struct CloseStats {
 // (points whose normal, facing the view that saw it, points against the
 // surface's): a sheet seen from one side only (a cap, a bowl) may hide a
 // volume and stays open; and only regions whose face normals share one axis
-// (a half-tube seen from both sides is a partly folded leg, not a wing). A
+// (a half-tube seen from both sides is a partly folded leg, not a wing).
+// Islands of fewer than 64 surface faces among membrane or fold faces go
+// with their neighbours, and smaller pieces the cuts leave are dropped (each
+// would become a closed pillow counting its area twice more). A
 // region seen from behind at more than three quarters of its vertices is a part
 // the surface reconstruction folded inside out (a leg joined to the body at its
 // root: orienting the whole component cannot turn it), not a sheet (doubling
