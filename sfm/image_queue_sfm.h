@@ -78,9 +78,10 @@ struct ImageQueueSfmOptions {
   // grown by this factor since the last one (from 8 images on; 0: only at
   // the end), and `final_rounds` of global adjustment and triangulation end
   // each part. 1.6 rather than COLMAP's 1.1-1.3: with 8000 features per
-  // image the global adjustments dominate the mapper's time, and on three
-  // synthetic 120-image orbits (bench/usfm_bench, with the tolerance below)
-  // 1.6 gave the same rotation errors as 1.3 at 0.5-0.9x the mapping time.
+  // image the global adjustments dominate the mapper's time. On three
+  // synthetic 120-image orbits (bench/usfm_bench), 1.6 together with the
+  // 1e-4 tolerance below gave the same rotation errors as 1.3 with 1e-6, in
+  // 0.56x and 0.91x the mapping time on the two runs timed undisturbed.
   double global_growth_ratio = 1.6;
   int final_rounds = 2;
   // Local adjustments and the global ones while the part grows stop when

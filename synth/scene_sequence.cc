@@ -301,8 +301,8 @@ std::vector<Rigid3> OverflightPath(const CameraPathOptions& options) {
         next - first > 1 ? double(i - first) / (next - first - 1) : 0.5;
     // Even strips fly toward +x, odd ones back.
     const double u = s % 2 == 0 ? along : 1.0 - along;
-    const double progress =
-        options.images > 1 ? double(i) / (options.images - 1) : 0.0;
+    // Check() asks for at least 2 images.
+    const double progress = double(i) / (options.images - 1);
     const Eigen::Vector3d jitter(uniform(-1, 1), uniform(-1, 1),
                                  uniform(-1, 1));
     const Eigen::Vector3d centre =
