@@ -13,8 +13,9 @@
 //                  [--gain none|global|smooth] [--median N]
 //                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
 //                  [--levels L] [--halo-distance D] [--keep-ratio R]
-//                  [--trim-radius PX] [--mask-without-focus]
-//   --gain ... --trim-radius: stacking and masking options other than the
+//                  [--trim-radius PX] [--trim-passes N]
+//                  [--mask-without-focus]
+//   --gain ... --trim-passes: stacking and masking options other than the
 //               defaults
 //   stacking_bench --real ../shared/datasets [--dump DIR]
 //     masks on real photographs: DTU scan24 against its shipped masks (IoU
@@ -158,6 +159,8 @@ Args ParseArgs(int argc, char** argv) {
       a.mask.outline_keep_ratio = std::stod(next());
     else if (k == "--trim-radius")
       a.mask.outline_trim_radius = std::stoi(next());
+    else if (k == "--trim-passes")
+      a.mask.outline_trim_passes = std::stoi(next());
     else
       throw OptionError("stacking_bench: unknown argument " + k);
   }

@@ -28,7 +28,12 @@ struct PairSelectionOptions {
   // Also the first `window` with the last `window` images.
   bool close_loop = false;
   // Per image, the best partners by preselection (0: no preselection).
-  int preselect_partners = 0;
+  // These pairs close loops (an orbit's end with its start) and join the
+  // strips of an over-flight, which a window alone never matches. Mean
+  // rotation error (usfm_bench --guess-focal, 0 -> 6 partners, degrees):
+  // orbits seqA 0.0093 -> 0.0051, seqB 0.0087 -> 0.0109, seqC 0.0107 ->
+  // 0.0086; the two-strip over-flight ovfA 0.0590 -> 0.0269.
+  int preselect_partners = 6;
   // Strongest features per image the preselection matches.
   int preselect_features = 256;
   // Fewest preselection matches a partner needs.

@@ -1,10 +1,13 @@
 #include "sfm/pair_selection.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "core/error.h"
 
@@ -28,6 +31,54 @@ PairGeometry TruePair(int a, int b, int inliers, double step_deg,
                RingRotation(b, step_deg) *
                RingRotation(a, step_deg).transpose();
   return p;
+}
+
+// An orbit of `count` images, each seeing 40 of 8 * count landmarks (unit
+// random descriptors, a little noise per sighting), 8 further round than
+// the image before: neighbours share most, the last images share the
+// first ones' landmarks again (the orbit closes).
+std::vector<ImageFeatures> OrbitFeatures(int count) {
+  cv::RNG rng(7);
+  const int landmarks = 8 * count;
+  cv::Mat pool(landmarks, 128, CV_32F);
+  rng.fill(pool, cv::RNG::NORMAL, 0, 1);
+  for (int j = 0; j < landmarks; ++j) cv::normalize(pool.row(j), pool.row(j));
+  std::vector<ImageFeatures> images(count);
+  for (int i = 0; i < count; ++i) {
+    cv::Mat d(40, 128, CV_32F);
+    for (int r = 0; r < 40; ++r) {
+      cv::Mat noise(1, 128, CV_32F);
+      rng.fill(noise, cv::RNG::NORMAL, 0, 0.02);
+      cv::Mat row = pool.row((8 * i + r) % landmarks) + noise;
+      cv::normalize(row, d.row(r));
+      images[i].keypoints.emplace_back(r, i, 4.0f, -1.0f, 40.0f - r);
+    }
+    images[i].descriptors = d;
+  }
+  return images;
+}
+
+bool HasPair(const std::vector<std::pair<int, int>>& pairs, int a, int b) {
+  return std::find(pairs.begin(), pairs.end(), std::make_pair(a, b)) !=
+         pairs.end();
+}
+
+// The window matches each image with the next ones only; the partners the
+// preselection finds close the loop between the orbit's end and its start.
+TEST(PairSelectionTest, PartnersCloseTheLoopTheWindowMisses) {
+  const std::vector<ImageFeatures> orbit = OrbitFeatures(24);
+  PairSelectionOptions options;  // the defaults: window 10, 6 partners
+  const std::vector<std::pair<int, int>> pairs = SelectPairs(orbit, options);
+  EXPECT_TRUE(HasPair(pairs, 0, 1));
+  EXPECT_TRUE(HasPair(pairs, 0, 10));
+  EXPECT_FALSE(HasPair(pairs, 0, 12));  // no landmark in common
+  // Image 23 sees landmarks 184..191 and 0..31, image 0 sees 0..39.
+  EXPECT_TRUE(HasPair(pairs, 0, 23));
+  EXPECT_TRUE(HasPair(pairs, 1, 23));
+  options.preselect_partners = 0;
+  const std::vector<std::pair<int, int>> windowed = SelectPairs(orbit, options);
+  EXPECT_FALSE(HasPair(windowed, 0, 23));
+  EXPECT_EQ(windowed.size(), 24u * 10 - 55);  // 10 each, fewer at the end
 }
 
 // A ring whose views are matched to their next two, plus the failure modes

@@ -44,6 +44,8 @@ TEST(SequenceSfmTest, ImagesShotOutOfOrderAreReconnected) {
   auto registered = [&](int reconnect_partners) {
     SequenceSfmOptions options;
     options.reconnect_partners = reconnect_partners;
+    // Matched in file order only, so that reconnection alone joins them.
+    options.pairs.preselect_partners = 0;
     // A window narrower than the swapped halves (11 images: the default
     // of 10 would match every pair in file order already).
     options.pairs.window = 4;
