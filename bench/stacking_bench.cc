@@ -13,9 +13,9 @@
 //                  [--gain none|global|smooth] [--median N]
 //                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
 //                  [--levels L] [--halo-distance D] [--keep-ratio R]
-//                  [--trim-radius PX] [--trim-passes N]
+//                  [--trim-radius PX] [--trim-passes N] [--clean-distance D]
 //                  [--mask-without-focus]
-//   --gain ... --trim-passes: stacking and masking options other than the
+//   --gain ... --clean-distance: stacking and masking options other than the
 //               defaults
 //   stacking_bench --real ../shared/datasets [--dump DIR]
 //     masks on real photographs: DTU scan24 against its shipped masks (IoU
@@ -161,6 +161,8 @@ Args ParseArgs(int argc, char** argv) {
       a.mask.outline_trim_radius = std::stoi(next());
     else if (k == "--trim-passes")
       a.mask.outline_trim_passes = std::stoi(next());
+    else if (k == "--clean-distance")
+      a.mask.clean_background_distance = std::stod(next());
     else
       throw OptionError("stacking_bench: unknown argument " + k);
   }
@@ -430,7 +432,8 @@ void QualityTable(const fs::path& folder, const Args& args) {
     const MaskResult m = ComputeSpecimenMask(
         result.fusion.image,
         args.mask_with_focus ? result.fusion.focus_ratio : cv::Mat(), cv::Mat(),
-        mask_options);
+        mask_options,
+        args.mask_with_focus ? result.fusion.cleanest_distance : cv::Mat());
     mask_counts.Add(CountMask(m.mask, mask, labels, MaskMetricsOptions()));
     // The same on the true all-in-focus image: the masking alone, without
     // what the stack could not bring into focus.

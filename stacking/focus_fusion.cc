@@ -334,6 +334,7 @@ FusionResult FuseStack(const SliceSource& source,
     result.background_fraction =
         static_cast<double>(cv::countNonZero(clean_share > 0.5f)) / size.area();
   }
+  if (suppress_halos) result.cleanest_distance = min_distance;
   result.select_seconds = SecondsSince(start);
 
   // Pass 2: blend in the Laplacian pyramid.

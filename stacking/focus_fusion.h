@@ -75,11 +75,16 @@ struct SliceSource {
 };
 
 struct FusionResult {
-  cv::Mat image;           // CV_8UC3 fused image
-  cv::Mat slice_map;       // CV_32F slice index each pixel was taken around
-  cv::Mat index;           // CV_16U the same, rounded (coarse depth)
-  cv::Mat focus_ratio;     // CV_32F best focus / noise floor (>1: above noise)
-  double noise_sigma = 0;  // estimated in the slices, grey levels
+  cv::Mat image;        // CV_8UC3 fused image
+  cv::Mat slice_map;    // CV_32F slice index each pixel was taken around
+  cv::Mat index;        // CV_16U the same, rounded (coarse depth)
+  cv::Mat focus_ratio;  // CV_32F best focus / noise floor (>1: above noise)
+  // CV_32F RMS colour distance (grey levels) to the background model of the
+  // slice that shows each pixel closest to it: small where some slice sees
+  // the plain background (the masks' test for defocus haze). Empty when
+  // halo suppression is off or the view has no plain background.
+  cv::Mat cleanest_distance;
+  double noise_sigma = 0;          // estimated in the slices, grey levels
   double confident_fraction = 0;   // pixels with focus evidence
   double background_fraction = 0;  // pixels blended by halo suppression
   int levels = 0;                  // pyramid levels used

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/progress.h"
+#include "stacking/stack_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -153,8 +154,20 @@ MaskFolderSummary MaskFolder(const fs::path& folder,
           focus.release();
         }
       }
+      cv::Mat clean;
+      const fs::path clean_path = folder / "focus" / (name + "_clean.png");
+      if (options.use_focus_maps && fs::exists(clean_path, ec)) {
+        const cv::Mat quarters = ReadImage(clean_path, ImageReadMode::kGray);
+        if (quarters.size() == image.size()) {
+          quarters.convertTo(clean, CV_32F, 1.0 / kCleanMapStepsPerGreyLevel);
+        } else {
+          summary.warnings.push_back(
+              name + ": " + clean_path.string() +
+              " does not match the image (restacked?); masking without it");
+        }
+      }
       const MaskResult result =
-          ComputeSpecimenMask(image, focus, empty_shot, options.mask);
+          ComputeSpecimenMask(image, focus, empty_shot, options.mask, clean);
       WriteImage(mask_path, result.mask);
       WriteImage(
           folder / "masks_colmap" / (image_path.filename().string() + ".png"),

@@ -212,6 +212,12 @@ bool MaskOptions::Check(std::string* error) const {
                     "inset >= 0");
     return false;
   }
+  if (!(clean_background_distance >= 0 && clean_background_distance <= 100)) {
+    *error =
+        StrCat("mask.clean_background_distance = ", clean_background_distance,
+               ": use 0 (off) to 100 grey levels");
+    return false;
+  }
   if (valley_radius < 0 || valley_radius > 10 ||
       !(valley_ratio >= 0 && valley_ratio < 1) ||
       !(outline_keep_ratio >= 0 && outline_keep_ratio < 1) ||
@@ -242,7 +248,8 @@ bool MaskOptions::Check(std::string* error) const {
 
 MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
                                const cv::Mat& empty_shot,
-                               const MaskOptions& options) {
+                               const MaskOptions& options,
+                               const cv::Mat& cleanest_distance) {
   std::string error;
   Require<OptionError>(options.Check(&error), "mask: ", error);
   Require(image.type() == CV_8UC3 && !image.empty(),
@@ -252,6 +259,10 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
           "mask: the focus map is not CV_32F of the image's size (",
           focus_ratio.cols, "x", focus_ratio.rows, " vs ", image.cols, "x",
           image.rows, "); restack the view or leave the focus map out");
+  Require(
+      cleanest_distance.empty() || (cleanest_distance.type() == CV_32F &&
+                                    cleanest_distance.size() == image.size()),
+      "mask: the cleanest-slice map is not CV_32F of the image's size");
   const BackgroundModel background =
       FitBackgroundModel(image, empty_shot, options.background);
   const cv::Mat focus =
@@ -301,8 +312,17 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   }
   result.shadow_pixels = shadows;
 
-  const cv::Mat valley = EvidenceValleys(result.evidence, options.valley_radius,
-                                         options.valley_ratio);
+  cv::Mat valley = EvidenceValleys(result.evidence, options.valley_radius,
+                                   options.valley_ratio);
+  // Haze: neither seeds nor grows, nor is it filled as a tinted hole (it
+  // lies between the part and the textured outline of its own blur).
+  cv::Mat haze;
+  if (!cleanest_distance.empty() && options.clean_background_distance > 0) {
+    haze = cleanest_distance < options.clean_background_distance;
+    result.haze_pixels = cv::countNonZero(
+        haze & ~valley & (result.evidence >= 0.5 * options.grow_distance));
+    valley |= haze;
+  }
   const cv::Mat seed = (result.evidence >= options.seed_distance) & ~valley;
   // Sharp texture lowers the bar to grow (the focus window is wider than a
   // leg, so texture alone would fatten thin parts).
@@ -312,6 +332,7 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
       ~valley;
   cv::Mat mask = Hysteresis(seed, grow);
   result.holes_filled = FillHoles(result.evidence, options, &mask);
+  if (!haze.empty()) mask.setTo(0, haze);
 
   if (options.guided_radius > 0) {
     cv::Mat gray, p;

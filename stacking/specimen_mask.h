@@ -7,7 +7,9 @@
 // texture, from the focus measure) — connectivity to a seed, not size, so a
 // 1-pixel antenna attached to the body survives while noise does not; holes
 // whose colour is tinted (translucent wing cells) are filled, clear
-// background holes between legs are not. A guided filter then snaps the
+// background holes between legs are not. Pixels that some focus slice showed
+// as plain background (the stacking's cleanest-slice map) are defocus haze,
+// not specimen. A guided filter then snaps the
 // outline to the image's edges without removing seeded pixels.
 #pragma once
 
@@ -41,6 +43,12 @@ struct MaskOptions {
   // specimen. 0 radius: off.
   int valley_radius = 2;
   double valley_ratio = 0.5;
+  // Defocus haze: next to a part, every slice but the one in focus spreads
+  // the part's blur over the background, and where two parts at different
+  // depths are close the fused image keeps some of it. A pixel that some
+  // slice shows within this RMS distance of the background (grey levels;
+  // the stacking's cleanest_distance) is background. 0: off.
+  double clean_background_distance = 8.0;
   // An outline pixel stays when its evidence is at least outline_keep_ratio
   // of the strongest within outline_trim_radius (pixels; 1: neighbours
   // only): when the specimen covers most of it.
@@ -72,6 +80,8 @@ struct MaskOptions {
 struct MaskResult {
   cv::Mat mask;      // CV_8U 255 specimen, 0 background
   cv::Mat evidence;  // CV_32F colour distance / noise (shadows: chromatic)
+  // Pixels with some evidence that a slice showed as plain background.
+  int haze_pixels = 0;
   cv::Vec3d noise_sigma;
   double specimen_fraction = 0;
   int holes_filled = 0;
@@ -80,11 +90,13 @@ struct MaskResult {
 
 // `image`: CV_8UC3 (an all-in-focus view). `focus_ratio`: the stacking's
 // CV_32F best focus / noise floor, or empty to measure it on the image.
+// `cleanest_distance`: the stacking's (FusionResult), or empty.
 // `empty_shot`: optional photograph of the empty background. Throws
 // OptionError for bad options, Error for mismatched inputs or a view in
 // which no specimen is found.
 MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
                                const cv::Mat& empty_shot,
-                               const MaskOptions& options);
+                               const MaskOptions& options,
+                               const cv::Mat& cleanest_distance = cv::Mat());
 
 }  // namespace ento3d

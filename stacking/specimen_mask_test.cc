@@ -175,6 +175,53 @@ TEST(SpecimenMask, RejectsShadowAndBackgroundDrift) {
   EXPECT_LT(Recall(r.mask, background), 0.005);
 }
 
+// A fused view keeps some of a part's defocus blur around it where another
+// part stood close at another depth (no slice was free of both). The
+// stacking knows that some slice showed those pixels as plain background:
+// its cleanest-slice map turns the haze back into background, while the
+// body and a thin leg, which no slice shows as background, stay.
+TEST(SpecimenMask, HazeThatSomeSliceShowsAsBackgroundIsCut) {
+  cv::Mat f = Background();
+  cv::Mat body(kSize, CV_8U, cv::Scalar(0)), leg(kSize, CV_8U, cv::Scalar(0));
+  cv::circle(body, cv::Point(100, 90), 30, 255, cv::FILLED);
+  cv::line(leg, cv::Point(125, 105), cv::Point(220, 160), 255, 1, cv::LINE_8);
+  // The haze: the body's blur (sigma 5 px), up to 40 grey levels, outside it.
+  cv::Mat blur;
+  body.convertTo(blur, CV_32F, 40.0 / 255);
+  cv::GaussianBlur(blur, blur, cv::Size(), 5);
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 0; x < kSize.width; ++x)
+      f.at<cv::Vec3f>(y, x) -= cv::Vec3f::all(blur.at<float>(y, x));
+  f.setTo(cv::Scalar(40, 60, 80), body);
+  f.setTo(cv::Scalar(50, 60, 70), leg);
+  const cv::Mat haze = (blur > 10.0f) & ~body & ~leg;
+  ASSERT_GT(cv::countNonZero(haze), 300);
+  // Cleanest slice: background within a grey level, except the parts (a
+  // thin leg washes out in far slices, but not down to the background).
+  cv::Mat clean(kSize, CV_32F, cv::Scalar(0.8));
+  clean.setTo(120, body);
+  clean.setTo(25, leg);
+
+  const cv::Mat image = Finish(f);
+  const MaskResult plain =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), MaskOptions());
+  EXPECT_GT(Recall(plain.mask, haze), 0.5);  // the haze joins the body
+  const MaskResult cut =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), MaskOptions(), clean);
+  EXPECT_LT(Recall(cut.mask, haze), 0.05);
+  EXPECT_GT(cut.haze_pixels, 300);
+  EXPECT_GT(Recall(cut.mask, body), 0.99);
+  EXPECT_GT(Recall(cut.mask, leg), 0.9);
+  MaskOptions off;
+  off.clean_background_distance = 0;
+  const MaskResult kept =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), off, clean);
+  EXPECT_EQ(cv::countNonZero(kept.mask != plain.mask), 0);
+  EXPECT_THROW(ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), MaskOptions(),
+                                   cv::Mat(10, 10, CV_32F)),
+               Error);
+}
+
 TEST(SpecimenMask, EmptyBackgroundShotAlsoWorks) {
   const Scene s = MakeScene();
   const cv::Mat empty = Finish(Background() * 1.05);  // brighter exposure

@@ -350,25 +350,36 @@ StackFolderSummary StackFolder(const fs::path& folder,
       WriteImage(folder / "focus" / (v.name + "_index.png"), r.fusion.index);
       WriteFloatMap(folder / "focus" / (v.name + "_focus.pfm"),
                     r.fusion.focus_ratio);
+      // The cleanest slice's distance to the background, in quarter grey
+      // levels up to 63.75 (the masks' haze test needs no more).
+      const bool clean_map = !r.fusion.cleanest_distance.empty();
+      if (clean_map) {
+        cv::Mat quarters;
+        r.fusion.cleanest_distance.convertTo(quarters, CV_8U,
+                                             kCleanMapStepsPerGreyLevel);
+        WriteImage(folder / "focus" / (v.name + "_clean.png"), quarters);
+      }
       summary.write_seconds += SecondsSince(w);
-      json record = {{"image", "images/" + v.name + ".png"},
-                     {"reference_slice", r.reference_slice},
-                     {"slices", r.slices},
-                     {"width", r.size.width},
-                     {"height", r.size.height},
-                     {"index_map", "focus/" + v.name + "_index.png"},
-                     {"focus_map", "focus/" + v.name + "_focus.pfm"},
-                     {"shared_transforms", reuse},
-                     {"noise_sigma", r.fusion.noise_sigma},
-                     {"confident_fraction", r.fusion.confident_fraction},
-                     // Share of the frame blended from the slices that show
-                     // the background cleanest (halo suppression; 0: off or
-                     // no plain background).
-                     {"halo_suppressed_fraction", r.fusion.background_fraction},
-                     {"files", json::array()},
-                     {"slice_from_ref", json::array()},
-                     {"gain_at_centre", json::array()},
-                     {"correlation", r.correlations}};
+      json record = {
+          {"image", "images/" + v.name + ".png"},
+          {"reference_slice", r.reference_slice},
+          {"slices", r.slices},
+          {"width", r.size.width},
+          {"height", r.size.height},
+          {"index_map", "focus/" + v.name + "_index.png"},
+          {"focus_map", "focus/" + v.name + "_focus.pfm"},
+          {"clean_map", clean_map ? "focus/" + v.name + "_clean.png" : ""},
+          {"shared_transforms", reuse},
+          {"noise_sigma", r.fusion.noise_sigma},
+          {"confident_fraction", r.fusion.confident_fraction},
+          // Share of the frame blended from the slices that show
+          // the background cleanest (halo suppression; 0: off or
+          // no plain background).
+          {"halo_suppressed_fraction", r.fusion.background_fraction},
+          {"files", json::array()},
+          {"slice_from_ref", json::array()},
+          {"gain_at_centre", json::array()},
+          {"correlation", r.correlations}};
       for (int k = 0; k < r.slices; ++k) {
         record["files"].push_back(
             fs::relative(v.files[k], folder, ec).generic_string());

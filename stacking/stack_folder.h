@@ -1,9 +1,10 @@
 // `ento3d stack FOLDER`: every view's focus slices (raw/, listed by
 // acquisition.json or named NAME_sKK) -> images/NAME.png, the coarse depth
 // focus/NAME_index.png (16-bit slice index) and focus/NAME_focus.pfm (best
-// focus / noise floor, for masks), and stack.json recording per view the
-// slice the image is registered to, the slices' transforms and gains. A
-// view with bad input fails alone; existing outputs are kept unless forced.
+// focus / noise floor, for masks), focus/NAME_clean.png (the cleanest
+// slice's distance to the background, for masks), and stack.json recording per
+// view the slice the image is registered to, the slices' transforms and gains.
+// A view with bad input fails alone; existing outputs are kept unless forced.
 #pragma once
 
 #include <filesystem>
@@ -13,6 +14,10 @@
 #include "stacking/stack_view.h"
 
 namespace ento3d {
+
+// focus/NAME_clean.png holds FusionResult::cleanest_distance in steps of a
+// quarter grey level (8 bits: up to 63.75).
+constexpr double kCleanMapStepsPerGreyLevel = 4.0;
 
 struct StackFolderOptions {
   StackViewOptions view;

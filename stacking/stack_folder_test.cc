@@ -71,6 +71,11 @@ TEST(StackFolder, BadViewsFailAloneWithClearErrors) {
   const cv::Mat index =
       ReadImage(dir / "focus" / "good_a_index.png", ImageReadMode::kUnchanged);
   EXPECT_EQ(index.type(), CV_16U);
+  // The synthetic stack's background is textured: no halo suppression and
+  // so no cleanest-slice map for the masks, and stack.json says so.
+  EXPECT_EQ(doc["views"]["good_a"]["clean_map"], "");
+  EXPECT_EQ(doc["views"]["good_a"]["halo_suppressed_fraction"], 0.0);
+  EXPECT_FALSE(fs::exists(dir / "focus" / "good_a_clean.png"));
 }
 
 TEST(StackFolder, KeepsExistingOutputsUnlessForced) {
@@ -126,6 +131,33 @@ TEST(MaskFolder, WritesMasksColmapMasksAndOverlays) {
   // A second run keeps the mask.
   const MaskFolderSummary again = MaskFolder(dir, MaskFolderOptions());
   EXPECT_EQ(again.skipped, 1);
+}
+
+// A ring of haze around the specimen, which the stacking's cleanest-slice
+// map says some slice showed as background: cut with the map, kept (as
+// before) when the map is of another size, with a warning.
+TEST(MaskFolder, CutsHazeTheCleanestSliceMapShowsAsBackground) {
+  const fs::path dir = testing::FreshTempDir("mask_folder_clean");
+  cv::Mat image(120, 160, CV_8UC3, cv::Scalar(200, 200, 205));
+  cv::circle(image, cv::Point(80, 60), 26, cv::Scalar(170, 170, 175),
+             cv::FILLED);
+  cv::circle(image, cv::Point(80, 60), 20, cv::Scalar(40, 60, 90), cv::FILLED);
+  WriteImage(dir / "images" / "v1.png", image);
+  WriteImage(dir / "images" / "v2.png", image);
+  cv::Mat clean(120, 160, CV_8U, cv::Scalar(2));  // half a grey level
+  cv::circle(clean, cv::Point(80, 60), 20, 255, cv::FILLED);
+  WriteImage(dir / "focus" / "v1_clean.png", clean);
+  WriteImage(dir / "focus" / "v2_clean.png", cv::Mat(60, 80, CV_8U));
+  const MaskFolderSummary s = MaskFolder(dir, MaskFolderOptions());
+  EXPECT_EQ(s.masked, 2);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("v2_clean.png"), std::string::npos);
+  const cv::Mat cut = ReadImage(dir / "masks" / "v1.png", ImageReadMode::kGray);
+  const cv::Mat kept =
+      ReadImage(dir / "masks" / "v2.png", ImageReadMode::kGray);
+  EXPECT_EQ(cut.at<uchar>(60, 80), 255);
+  EXPECT_EQ(cut.at<uchar>(60, 80 + 23), 0);  // in the haze ring
+  EXPECT_EQ(kept.at<uchar>(60, 80 + 23), 255);
 }
 
 }  // namespace

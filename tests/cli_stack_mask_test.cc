@@ -49,6 +49,8 @@ TEST(CliStackMask, StacksAndMasksASyntheticFolder) {
     EXPECT_TRUE(fs::exists(dir / "images" / png));
     EXPECT_TRUE(fs::exists(dir / "masks_colmap" / (png + ".png")));
     EXPECT_TRUE(fs::exists(dir / "report" / "masks" / png));
+    // Plain background: the masks had the cleanest-slice map.
+    EXPECT_TRUE(fs::exists(dir / "focus" / (std::string(view) + "_clean.png")));
     // Five slices 5 mm apart at 200x150 (legs under 1 px): coarse, measured
     // IoU 0.63-0.78; the benchmark scores the default sweep and size.
     EXPECT_GT(MaskIoU(dir / "masks" / png, dir / "truth" / "masks" / png),
