@@ -11,7 +11,8 @@
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
 //              [--window 10] [--max-features 8000] [--root-sift]
 //              [--refine-given]
-//              [--growth 1.6] [--tolerance 1e-4]
+//              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
+//              [--loss cauchy|huber|none] [--loss-scale 2]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -71,6 +72,9 @@ struct Args {
   bool refine_given = false;
   double growth = -1;      // sfm.global_growth_ratio (< 0: the default)
   double tolerance = -1;   // sfm.intermediate_function_tolerance (< 0: default)
+  double min_angle = -1;   // sfm.min_triangulation_angle_deg (< 0: default)
+  std::string loss;        // sfm.loss (empty: default)
+  double loss_scale = -1;  // sfm.loss_scale_px (< 0: default)
   std::string key_images;  // "", klt, pcp or plain
 };
 
@@ -155,6 +159,10 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   if (args.growth >= 0) options.sfm.global_growth_ratio = args.growth;
   if (args.tolerance >= 0)
     options.sfm.intermediate_function_tolerance = args.tolerance;
+  if (args.min_angle >= 0)
+    options.sfm.min_triangulation_angle_deg = args.min_angle;
+  if (!args.loss.empty()) options.sfm.loss = args.loss;
+  if (args.loss_scale >= 0) options.sfm.loss_scale_px = args.loss_scale;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
@@ -383,6 +391,12 @@ int main(int argc, char** argv) {
       args.growth = std::stod(next());
     else if (a == "--tolerance")
       args.tolerance = std::stod(next());
+    else if (a == "--min-angle")
+      args.min_angle = std::stod(next());
+    else if (a == "--loss")
+      args.loss = next();
+    else if (a == "--loss-scale")
+      args.loss_scale = std::stod(next());
     else if (a == "--blocks")
       args.blocks = true;
     else if (a == "--key-images")
