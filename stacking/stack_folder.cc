@@ -353,11 +353,14 @@ StackFolderSummary StackFolder(const fs::path& folder,
       // The cleanest slice's distance to the background, in quarter grey
       // levels up to 63.75 (the masks' haze test needs no more).
       const bool clean_map = !r.fusion.cleanest_distance.empty();
+      const fs::path clean_path = folder / "focus" / (v.name + "_clean.png");
       if (clean_map) {
         cv::Mat quarters;
         r.fusion.cleanest_distance.convertTo(quarters, CV_8U,
                                              kCleanMapStepsPerGreyLevel);
-        WriteImage(folder / "focus" / (v.name + "_clean.png"), quarters);
+        WriteImage(clean_path, quarters);
+      } else {
+        fs::remove(clean_path, ec);  // an earlier stack's, now stale
       }
       summary.write_seconds += SecondsSince(w);
       json record = {

@@ -54,6 +54,8 @@ bool HasErrorFor(const StackFolderSummary& s, const std::string& view,
 
 TEST(StackFolder, BadViewsFailAloneWithClearErrors) {
   const fs::path dir = MakeFolder("stack_folder_bad");
+  // An earlier stack's map, which this one must not leave behind.
+  WriteImage(dir / "focus" / "good_a_clean.png", cv::Mat(8, 8, CV_8U));
   const StackFolderSummary s = StackFolder(dir, StackFolderOptions());
   EXPECT_EQ(s.views_found, 5);
   EXPECT_EQ(s.stacked, 2);
@@ -72,7 +74,8 @@ TEST(StackFolder, BadViewsFailAloneWithClearErrors) {
       ReadImage(dir / "focus" / "good_a_index.png", ImageReadMode::kUnchanged);
   EXPECT_EQ(index.type(), CV_16U);
   // The synthetic stack's background is textured: no halo suppression and
-  // so no cleanest-slice map for the masks, and stack.json says so.
+  // so no cleanest-slice map for the masks (the stale one is gone), and
+  // stack.json says so.
   EXPECT_EQ(doc["views"]["good_a"]["clean_map"], "");
   EXPECT_EQ(doc["views"]["good_a"]["halo_suppressed_fraction"], 0.0);
   EXPECT_FALSE(fs::exists(dir / "focus" / "good_a_clean.png"));
