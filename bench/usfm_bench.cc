@@ -184,6 +184,15 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
     row->key_s.push_back(summary.key_image_seconds);
     row->keys = summary.key_images.size();
     row->parts = summary.sfm.parts.size();
+    // Where the mapping time goes (the table's map s is all of it).
+    std::fprintf(stderr,
+                 "adjustments: %d local, %d global, %ld solver iterations, "
+                 "%.1f s in the solver of %.1f s mapping; %ld tracks, %d "
+                 "verified pairs\n",
+                 summary.sfm.local_adjustments, summary.sfm.global_adjustments,
+                 summary.sfm.solver_iterations, summary.sfm.adjustment_seconds,
+                 summary.sfm_seconds, summary.sfm.tracks,
+                 summary.verified_pairs);
     if (!summary.sfm.parts.empty())
       Score(Largest(summary.sfm.parts), truth, row);
   }
