@@ -62,10 +62,6 @@ void BackgroundDistanceInto(const cv::Mat& image, const cv::Mat& background,
                    cv::BORDER_REFLECT);
 }
 
-// Distances are kept between the passes as 8 bits in steps of a quarter
-// grey level (up to 63.75: farther is "not background" all the same).
-constexpr float kDistanceSteps = 4.0f;
-
 void CheckSlice(const cv::Mat& image, const cv::Mat& valid, cv::Size size,
                 int slice) {
   Require(image.type() == CV_32FC3 && image.size() == size, "FuseStack: slice ",
@@ -242,7 +238,7 @@ FusionResult FuseStack(const SliceSource& source,
       if (!valid.empty())
         distance.setTo(std::numeric_limits<float>::max(), valid == 0);
       cv::min(min_distance, distance, min_distance);
-      distance.convertTo(slice_distances[k], CV_8U, kDistanceSteps);
+      distance.convertTo(slice_distances[k], CV_8U, kBackgroundDistanceSteps);
     }
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
     noise.push_back(EstimateNoiseSigma(gray));
@@ -386,7 +382,7 @@ FusionResult FuseStack(const SliceSource& source,
         for (int x = 0; x < size.width; ++x) {
           if (share[x] <= 0) continue;
           const float t =
-              (q[x] / kDistanceSteps - d_min[x]) * inverse_tolerance;
+              (q[x] / kBackgroundDistanceSteps - d_min[x]) * inverse_tolerance;
           w[x] = (1.0f - share[x]) * w[x] + share[x] * std::exp(-0.5f * t * t);
           max_weight = std::max(max_weight, w[x]);
         }

@@ -74,6 +74,12 @@ struct SliceSource {
   std::function<void(int slice, cv::Mat* image, cv::Mat* valid)> get;
 };
 
+// Colour distances to the background are kept as 8 bits in steps of a
+// quarter grey level (up to 63.75: farther is "not background" all the
+// same): each slice's between the fusion's passes, and the cleanest one in
+// `ento3d stack`'s focus/NAME_clean.png.
+constexpr float kBackgroundDistanceSteps = 4.0f;
+
 struct FusionResult {
   cv::Mat image;        // CV_8UC3 fused image
   cv::Mat slice_map;    // CV_32F slice index each pixel was taken around

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/progress.h"
-#include "stacking/stack_folder.h"
+#include "stacking/focus_fusion.h"
 
 namespace fs = std::filesystem;
 
@@ -159,7 +159,7 @@ MaskFolderSummary MaskFolder(const fs::path& folder,
       if (options.use_focus_maps && fs::exists(clean_path, ec)) {
         const cv::Mat quarters = ReadImage(clean_path, ImageReadMode::kGray);
         if (quarters.size() == image.size()) {
-          quarters.convertTo(clean, CV_32F, 1.0 / kCleanMapStepsPerGreyLevel);
+          quarters.convertTo(clean, CV_32F, 1.0 / kBackgroundDistanceSteps);
         } else {
           summary.warnings.push_back(
               name + ": " + clean_path.string() +

@@ -357,7 +357,7 @@ StackFolderSummary StackFolder(const fs::path& folder,
       if (clean_map) {
         cv::Mat quarters;
         r.fusion.cleanest_distance.convertTo(quarters, CV_8U,
-                                             kCleanMapStepsPerGreyLevel);
+                                             kBackgroundDistanceSteps);
         WriteImage(clean_path, quarters);
       } else {
         fs::remove(clean_path, ec);  // an earlier stack's, now stale

@@ -15,10 +15,6 @@
 
 namespace ento3d {
 
-// focus/NAME_clean.png holds FusionResult::cleanest_distance in steps of a
-// quarter grey level (8 bits: up to 63.75).
-constexpr double kCleanMapStepsPerGreyLevel = 4.0;
-
 struct StackFolderOptions {
   StackViewOptions view;
   // The reference slice: -1 takes rig.yaml's acquisition.reference_slice
