@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <exception>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -73,7 +76,29 @@ struct MaxEdgePriority {
         return front.infinity();
       }
     }
-    return front.smallest_radius_delaunay_sphere(cell, index);
+    const double radius = front.smallest_radius_delaunay_sphere(cell, index);
+    if (!(radius < front.infinity())) return radius;
+    // CGAL orders the front by (priority, pointer to the edge): facets of
+    // equal radius (common, e.g. those of one Delaunay cell) were taken in
+    // the order of their edges' heap addresses, so the surface changed with
+    // the process's allocation history (thread count, steps run before).
+    // A relative nudge below 1e-11, fixed by the facet's point indices,
+    // breaks those ties the same way every time.
+    std::array<std::size_t, 3> ids = {cell->vertex((index + 1) % 4)->info(),
+                                      cell->vertex((index + 2) % 4)->info(),
+                                      cell->vertex((index + 3) % 4)->info()};
+    std::sort(ids.begin(), ids.end());
+    uint64_t hash = 0x9e3779b97f4a7c15ull;
+    for (const std::size_t id : ids) hash = Mix(hash ^ id);
+    constexpr double kNudge = 0x1p-37;  // 7.3e-12
+    return radius * (1.0 + kNudge * double(hash >> 11) * 0x1p-53);
+  }
+
+  // SplitMix64's finaliser.
+  static uint64_t Mix(uint64_t x) {
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
   }
 };
 
@@ -91,9 +116,26 @@ TriangleMesh AdvancingFrontSurface(const PointCloud& cloud,
   priority.max_edge = options.af_max_edge_factor * spacing;
   priority.stop_after_small = options.af_stop_after_small_components;
   priority.min_fraction = options.af_small_component_fraction;
-  CGAL::advancing_front_surface_reconstruction(
-      points.begin(), points.end(), std::back_inserter(facets), priority,
-      options.af_radius_ratio_bound, options.af_beta);
+  // CGAL breaks the remaining ties (one facet that is the best candidate of
+  // two border edges) by the edges' heap addresses. On a thread of its own
+  // it allocates from an arena that holds nothing else, so those addresses
+  // follow its own allocations and not what the process did before.
+  std::exception_ptr failure;
+  std::thread worker([&] {
+    try {
+      CGAL::advancing_front_surface_reconstruction(
+          points.begin(), points.end(), std::back_inserter(facets), priority,
+          options.af_radius_ratio_bound, options.af_beta);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  worker.join();
+  if (failure) std::rethrow_exception(failure);
+  // CGAL's output order follows its own (address-ordered) sets.
+  for (auto& f : facets)
+    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+  std::sort(facets.begin(), facets.end());
   TriangleMesh mesh;
   mesh.vertices = cloud.points;
   mesh.faces.reserve(facets.size());

@@ -1,7 +1,12 @@
 #include "mesh/surface.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
+#include <numeric>
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +117,55 @@ TEST(Surface, AdvancingFrontKeepsAThinTubeThin) {
   EXPECT_NEAR(mesh.SurfaceArea(), tube_area, 0.1 * tube_area);
   // Oriented outward (from the input normals).
   EXPECT_GT(SignedVolume(mesh), 0.0);
+}
+
+// `count` blocks of 16 to 271 bytes, half of them freed in a shuffled
+// order: later allocations of those sizes come out of the free lists in
+// an order unrelated to their addresses.
+std::vector<std::unique_ptr<char[]>> ScatterHeap(int count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::unique_ptr<char[]>> kept;
+  for (int i = 0; i < count; ++i) kept.emplace_back(new char[16 + rng() % 256]);
+  std::vector<size_t> order(kept.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::shuffle(order.begin(), order.end(), rng);
+  for (size_t i = 0; i < order.size() / 2; ++i) kept[order[i]].reset();
+  return kept;
+}
+
+// Many candidate facets have exactly the same Delaunay radius (those of
+// one cell), and CGAL breaks ties by heap addresses: the surface changed
+// with what the process had allocated before (a resumed `ento3d run` gave
+// another mesh; CI, stop 27). The same cloud, meshed with the heap in
+// different states, must give the same faces (without the fix they
+// differed by some 20 of 18,700).
+TEST(Surface, AdvancingFrontDoesNotDependOnTheHeap) {
+  const PointCloud cloud =
+      testing::SampleEllipsoid(10000, Eigen::Vector3d(1.0, 0.6, 0.4), 0.01);
+  SurfaceOptions options;
+  options.method = SurfaceMethod::kAdvancingFront;
+  auto faces = [&]() {
+    const TriangleMesh mesh = ReconstructSurface(cloud, options, nullptr);
+    std::vector<std::array<int, 3>> sorted;
+    for (const Eigen::Vector3i& f : mesh.faces) {
+      std::array<int, 3> key = {f[0], f[1], f[2]};
+      std::sort(key.begin(), key.end());
+      sorted.push_back(key);
+    }
+    std::sort(sorted.begin(), sorted.end());
+    return sorted;
+  };
+  const auto before = ScatterHeap(30000, 1);
+  const auto first = faces();
+  ASSERT_GT(first.size(), size_t(18000));
+  // Another scatter, on this thread and on one that has ended (whose
+  // allocator arena a later thread may take over).
+  const auto between = ScatterHeap(30000, 2);
+  std::vector<std::unique_ptr<char[]>> elsewhere;
+  std::thread([&] { elsewhere = ScatterHeap(30000, 3); }).join();
+  const auto second = faces();
+  EXPECT_TRUE(first == second)
+      << first.size() << " and " << second.size() << " faces";
 }
 
 // A sphere and 200 islands of a few points each around it (noise that
