@@ -8,7 +8,11 @@
 namespace ento3d {
 namespace {
 
-// Mean reprojection distance over the points in front of both cameras.
+// Mean reprojection distance over the points in front of both cameras
+// that the true camera sees inside its image. Points outside it are left
+// out: a scene larger than the view (an over-flight's ground) puts points
+// far outside, where the estimate's radial distortion polynomial, fitted
+// to the image, sends them anywhere (10^12 px seen).
 double ReprojectionPx(const Camera& estimate_camera,
                       const Rigid3& estimate_pose, const Camera& true_camera,
                       const Rigid3& true_pose,
@@ -20,6 +24,10 @@ double ReprojectionPx(const Camera& estimate_camera,
     Eigen::Vector2d xy_estimate, xy_true;
     if (!estimate_camera.Project(estimate_pose * point, &xy_estimate)) continue;
     if (!true_camera.Project(true_pose * point, &xy_true)) continue;
+    if (!(xy_true.x() >= 0 && xy_true.y() >= 0 &&
+          xy_true.x() <= true_camera.width &&
+          xy_true.y() <= true_camera.height))
+      continue;
     sum += (xy_estimate - xy_true).norm();
     ++*used;
   }

@@ -32,8 +32,8 @@ struct ImagePoseError {
   double rotation_deg = 0.0;  // angle between estimated and true rotation
   double centre_mm = 0.0;     // distance between the camera centres
   // Mean pixel distance between the projections of the true points through
-  // the estimate and through the truth; NaN when no point is in front of
-  // both cameras.
+  // the estimate and through the truth, over the points in front of both
+  // cameras and inside the true image; NaN when there are none.
   double reprojection_px = 0.0;
   size_t reprojected_points = 0;  // points used for the above
 };

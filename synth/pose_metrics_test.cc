@@ -102,6 +102,27 @@ TEST(EvaluatePoses, ReprojectionErrorOfAWrongFocalLength) {
   EXPECT_NEAR(m.images[0].rotation_deg, 0.0, 1e-9);
 }
 
+// A point far outside the view, where the estimate's radial distortion
+// (fitted to the image) diverges, does not count.
+TEST(EvaluatePoses, ReprojectionLeavesOutPointsOutsideTheImage) {
+  const Reconstruction truth = RingOfCameras();
+  Reconstruction estimate = RingOfCameras();
+  Camera& camera = estimate.camera(1);
+  camera =
+      Camera::FromFocalLength(CameraModelId::kSimpleRadial, 1000.0, 640, 480);
+  camera.camera_id = 1;
+  camera.params.back() = -0.001;
+  // Both in front of view 0 (at (150, 0, 0), looking along -x): the first
+  // at normalised x = -0.1 (in the image), the second at x = -10.
+  const std::vector<Eigen::Vector3d> points = {{0.0, -15.0, 0.0},
+                                               {140.0, -100.0, 0.0}};
+  const PoseMetrics m =
+      EvaluatePoses(estimate, truth, points, PoseMetricsOptions{});
+  EXPECT_EQ(m.images[0].reprojected_points, 1u);
+  // k = -0.001 at r = 0.1: 1000 * 0.1 * 0.001 * 0.01 = 1e-3 px.
+  EXPECT_NEAR(m.images[0].reprojection_px, 1e-3, 1e-6);
+}
+
 TEST(EvaluatePoses, MatchesByNameAndListsMissingAndExtra) {
   const Reconstruction truth = RingOfCameras();
   Reconstruction estimate = RingOfCameras();
