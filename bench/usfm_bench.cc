@@ -13,6 +13,7 @@
 //              [--refine-given]
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
+//              [--contrast 0.02] [--max-reproj 4] [--final-rounds 2]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -75,6 +76,9 @@ struct Args {
   double min_angle = -1;   // sfm.min_triangulation_angle_deg (< 0: default)
   std::string loss;        // sfm.loss (empty: default)
   double loss_scale = -1;  // sfm.loss_scale_px (< 0: default)
+  double contrast = -1;    // features.sift_contrast_threshold (< 0: default)
+  double max_reproj = -1;  // sfm.max_reprojection_px (< 0: default)
+  int final_rounds = -1;   // sfm.final_rounds (< 0: default)
   std::string key_images;  // "", klt, pcp or plain
 };
 
@@ -163,6 +167,10 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
     options.sfm.min_triangulation_angle_deg = args.min_angle;
   if (!args.loss.empty()) options.sfm.loss = args.loss;
   if (args.loss_scale >= 0) options.sfm.loss_scale_px = args.loss_scale;
+  if (args.contrast >= 0)
+    options.features.sift_contrast_threshold = args.contrast;
+  if (args.max_reproj >= 0) options.sfm.max_reprojection_px = args.max_reproj;
+  if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
@@ -406,6 +414,12 @@ int main(int argc, char** argv) {
       args.loss = next();
     else if (a == "--loss-scale")
       args.loss_scale = std::stod(next());
+    else if (a == "--contrast")
+      args.contrast = std::stod(next());
+    else if (a == "--max-reproj")
+      args.max_reproj = std::stod(next());
+    else if (a == "--final-rounds")
+      args.final_rounds = std::stoi(next());
     else if (a == "--blocks")
       args.blocks = true;
     else if (a == "--key-images")
