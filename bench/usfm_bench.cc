@@ -14,6 +14,7 @@
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
 //              [--contrast 0.02] [--max-reproj 4] [--final-rounds 2]
+//              [--verify essential|fundamental] [--scale-weight 1]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -79,7 +80,9 @@ struct Args {
   double contrast = -1;    // features.sift_contrast_threshold (< 0: default)
   double max_reproj = -1;  // sfm.max_reprojection_px (< 0: default)
   int final_rounds = -1;   // sfm.final_rounds (< 0: default)
-  std::string key_images;  // "", klt, pcp or plain
+  std::string verify;      // verify.model: "essential", "fundamental" or ""
+  double scale_weight = -1;  // sfm.scale_weight_exponent (< 0: default)
+  std::string key_images;    // "", klt, pcp or plain
 };
 
 struct Row {
@@ -171,6 +174,12 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
     options.features.sift_contrast_threshold = args.contrast;
   if (args.max_reproj >= 0) options.sfm.max_reprojection_px = args.max_reproj;
   if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
+  if (args.scale_weight >= 0)
+    options.sfm.scale_weight_exponent = args.scale_weight;
+  if (args.verify == "fundamental")
+    options.verify.model = VerificationModel::kFundamental;
+  else if (args.verify == "essential")
+    options.verify.model = VerificationModel::kEssential;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
@@ -418,6 +427,10 @@ int main(int argc, char** argv) {
       args.contrast = std::stod(next());
     else if (a == "--max-reproj")
       args.max_reproj = std::stod(next());
+    else if (a == "--scale-weight")
+      args.scale_weight = std::stod(next());
+    else if (a == "--verify")
+      args.verify = next();
     else if (a == "--final-rounds")
       args.final_rounds = std::stoi(next());
     else if (a == "--blocks")

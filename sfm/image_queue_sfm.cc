@@ -341,7 +341,8 @@ class PartBuilder {
   double Weight(const TrackObservation& o) const {
     const auto& scales = views_[o.view].scales;
     return scales.empty() ? 1.0
-                          : 1.0 / std::sqrt(std::max(1.0, scales[o.point]));
+                          : std::pow(std::max(1.0, scales[o.point]),
+                                     -options_.scale_weight_exponent);
   }
 
   // Bundle adjustment of the poses in `variable` (the first pose of the
@@ -476,6 +477,11 @@ bool ImageQueueSfmOptions::Check(std::string* error) const {
                     " px and initial pair threshold ", init_max_error_px,
                     " px must be > 0 and angles ", init_min_angle_deg, ", ",
                     min_triangulation_angle_deg, " degrees >= 0");
+    return false;
+  }
+  if (!(scale_weight_exponent >= 0 && scale_weight_exponent <= 2)) {
+    *error = StrCat("scale weight exponent ", scale_weight_exponent,
+                    " must be in [0, 2]");
     return false;
   }
   if (!IsKnownLoss(loss) || !(loss_scale_px > 0)) {

@@ -28,7 +28,8 @@ struct SfmView {
   // Feature positions in pixels (COLMAP convention: pixel centres at +0.5).
   std::vector<Eigen::Vector2d> keypoints;
   // Per point: the detector's scale relative to the finest (>= 1); the
-  // adjustment weights residuals by 1 / sqrt(scale). Empty: all 1.
+  // adjustment weights residuals by it (ImageQueueSfmOptions::
+  // scale_weight_exponent). Empty: all 1.
   std::vector<double> scales;
   // Per point colour (RGB); empty: grey.
   std::vector<Vector3ub> colors;
@@ -71,6 +72,14 @@ struct ImageQueueSfmOptions {
   // Refine the focal length / distortion in the global adjustment.
   bool refine_focal_length = true;
   bool refine_extra_params = true;
+  // Each residual is weighted by the feature's detection scale (relative to
+  // the image's finest) to the power -exponent: a feature's position is
+  // only as precise as its scale, and SIFT's error grows in proportion.
+  // Mean rotation errors (degrees, bench/usfm_bench --guess-focal) with 1
+  // against 0.5 (the first version's): two synthetic over-flights 0.0153 /
+  // 0.0473 against 0.0269 / 0.0626, three orbits 0.0052 / 0.0112 / 0.0077
+  // against 0.0051 / 0.0109 / 0.0086. 0: all residuals weigh the same.
+  double scale_weight_exponent = 1.0;
   // Robust loss of the adjustments ("cauchy", "huber", "none") and scale.
   std::string loss = "cauchy";
   double loss_scale_px = 2.0;

@@ -45,10 +45,13 @@ struct SyntheticScene {
 
 // Random points in a cube, projected with pixel noise into each view (in a
 // shuffled order); pairs within `window` are matched by the true
-// correspondences, except across `break_after` (no overlap there).
+// correspondences, except across `break_after` (no overlap there). With
+// `scaled_noise` each keypoint has a detection scale of 1, 2, 4 or 8 and
+// noise of that many times `noise_px`, as a detector's would.
 SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
                          int break_after, unsigned seed, double focal = 600,
-                         double half_size = 1, double noise_px = 0.3) {
+                         double half_size = 1, double noise_px = 0.3,
+                         bool scaled_noise = false) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> cube(-half_size, half_size);
   std::normal_distribution<double> noise(0, noise_px);
@@ -70,11 +73,13 @@ SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
     for (const int p : order) {
       Eigen::Vector2d xy;
       if (!camera.Project(poses[v] * points[p], &xy)) continue;
-      xy += Eigen::Vector2d(noise(random), noise(random));
+      const double scale = scaled_noise ? double(1 << (random() % 4)) : 1.0;
+      xy += scale * Eigen::Vector2d(noise(random), noise(random));
       if (xy.x() < 0 || xy.y() < 0 || xy.x() > kWidth || xy.y() > kHeight)
         continue;
       index[v][p] = static_cast<int>(view.keypoints.size());
       view.keypoints.push_back(xy);
+      if (scaled_noise) view.scales.push_back(scale);
     }
     scene.views.push_back(view);
   }
@@ -248,6 +253,35 @@ TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
   EXPECT_NE(message.find("tolerance"), std::string::npos);
+}
+
+// Keypoints found at coarse scales are less precise: weighting residuals
+// by 1 / scale (the default) gives better poses than weighting them all
+// the same, and 1 / sqrt(scale) lies between.
+TEST(ImageQueueSfmTest, WeightingByDetectionScaleGivesBetterPoses) {
+  const SyntheticScene scene =
+      MakeScene(ArcPoses(20, 5, -50), 4, 100, 8, 600, 1, 0.3, true);
+  auto error_deg = [&](double exponent) {
+    ImageQueueSfmOptions options;
+    options.scale_weight_exponent = exponent;
+    const ImageQueueSfmSummary summary =
+        RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
+    EXPECT_EQ(summary.parts.size(), 1u);
+    return summary.parts.empty()
+               ? 180.0
+               : MaxRotationErrorDeg(summary.parts[0].reconstruction, scene);
+  };
+  const double unweighted = error_deg(0.0);
+  const double square_root = error_deg(0.5);
+  const double linear = error_deg(ImageQueueSfmOptions().scale_weight_exponent);
+  EXPECT_LT(linear, 0.8 * unweighted)
+      << linear << " vs " << square_root << " vs " << unweighted;
+  EXPECT_LT(linear, square_root);
+  ImageQueueSfmOptions bad;
+  bad.scale_weight_exponent = -1;
+  std::string message;
+  EXPECT_FALSE(bad.Check(&message));
+  EXPECT_NE(message.find("scale weight"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, RejectsBadInput) {
