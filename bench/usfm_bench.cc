@@ -15,6 +15,7 @@
 //              [--loss cauchy|huber|none] [--loss-scale 2]
 //              [--contrast 0.02] [--max-reproj 4] [--final-rounds 2]
 //              [--verify essential|fundamental] [--scale-weight 1]
+//              [--final-tolerance 1e-6]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -81,8 +82,9 @@ struct Args {
   double max_reproj = -1;  // sfm.max_reprojection_px (< 0: default)
   int final_rounds = -1;   // sfm.final_rounds (< 0: default)
   std::string verify;      // verify.model: "essential", "fundamental" or ""
-  double scale_weight = -1;  // sfm.scale_weight_exponent (< 0: default)
-  std::string key_images;    // "", klt, pcp or plain
+  double scale_weight = -1;     // sfm.scale_weight_exponent (< 0: default)
+  double final_tolerance = -1;  // sfm.final_function_tolerance (< 0: default)
+  std::string key_images;       // "", klt, pcp or plain
 };
 
 struct Row {
@@ -174,6 +176,8 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
     options.features.sift_contrast_threshold = args.contrast;
   if (args.max_reproj >= 0) options.sfm.max_reprojection_px = args.max_reproj;
   if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
+  if (args.final_tolerance > 0)
+    options.sfm.final_function_tolerance = args.final_tolerance;
   if (args.scale_weight >= 0)
     options.sfm.scale_weight_exponent = args.scale_weight;
   if (args.verify == "fundamental")
@@ -427,6 +431,8 @@ int main(int argc, char** argv) {
       args.contrast = std::stod(next());
     else if (a == "--max-reproj")
       args.max_reproj = std::stod(next());
+    else if (a == "--final-tolerance")
+      args.final_tolerance = std::stod(next());
     else if (a == "--scale-weight")
       args.scale_weight = std::stod(next());
     else if (a == "--verify")

@@ -503,6 +503,11 @@ bool ImageQueueSfmOptions::Check(std::string* error) const {
                     intermediate_function_tolerance, " must be in (0, 1)");
     return false;
   }
+  if (!(final_function_tolerance > 0 && final_function_tolerance < 1)) {
+    *error = StrCat("final function tolerance ", final_function_tolerance,
+                    " must be in (0, 1)");
+    return false;
+  }
   if (local_iterations < 1 || global_iterations < 1 || num_threads < 1) {
     *error = StrCat("iterations ", local_iterations, "/", global_iterations,
                     " and threads ", num_threads, " must be >= 1");
@@ -575,7 +580,7 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
         if ((registered = part.Register(view))) break;
       if (!registered) break;
     }
-    part.AdjustAll(options.final_rounds, kTightFunctionTolerance);
+    part.AdjustAll(options.final_rounds, options.final_function_tolerance);
     // Images that failed may register against the adjusted structure.
     bool added = false;
     for (int view = start + 1; view < num_views; ++view)
@@ -583,7 +588,8 @@ ImageQueueSfmSummary RunImageQueueSfm(const Camera& camera,
           part.VisiblePoints(view) >= options.min_common_points &&
           part.Register(view))
         added = true;
-    if (added) part.AdjustAll(options.final_rounds, kTightFunctionTolerance);
+    if (added)
+      part.AdjustAll(options.final_rounds, options.final_function_tolerance);
     summary.local_adjustments += part.local_adjustments;
     summary.global_adjustments += part.global_adjustments;
     summary.solver_iterations += part.solver_iterations;

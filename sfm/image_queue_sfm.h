@@ -98,6 +98,14 @@ struct ImageQueueSfmOptions {
   // poses are refined again later, so they need not converge as tightly
   // as the final adjustments (1e-10).
   double intermediate_function_tolerance = 1e-4;
+  // The same for the final adjustments. 1e-6 rather than 1e-10: on the
+  // 120-image orbit seqC (bench/usfm_bench) the first final adjustment
+  // took 46 iterations (48.5 s) at 1e-10 and 5 (5.9 s) at 1e-6, the mapper
+  // 100.1 s against 45.8 s, for the same model to the digits shown
+  // (rotation error, points, focal length). On the over-flight ovfB the
+  // mean rotation error rose from 0.0473 to 0.0492 degrees (1e-7 gives the
+  // same), the mapper 33.2 s -> 24.2 s.
+  double final_function_tolerance = 1e-6;
   // Solver iterations of a local and of the global adjustment.
   int local_iterations = 20;
   int global_iterations = 50;

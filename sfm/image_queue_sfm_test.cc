@@ -253,6 +253,10 @@ TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
   EXPECT_NE(message.find("tolerance"), std::string::npos);
+  bad = ImageQueueSfmOptions();
+  bad.final_function_tolerance = 1;
+  EXPECT_FALSE(bad.Check(&message));
+  EXPECT_NE(message.find("final function tolerance"), std::string::npos);
 }
 
 // Keypoints found at coarse scales are less precise: weighting residuals
