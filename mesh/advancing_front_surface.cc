@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/split_mix.h"
 #include "mesh/internal/cgal_mesh.h"
 #include "mesh/surface.h"
 
@@ -88,17 +89,10 @@ struct MaxEdgePriority {
                                       cell->vertex((index + 2) % 4)->info(),
                                       cell->vertex((index + 3) % 4)->info()};
     std::sort(ids.begin(), ids.end());
-    uint64_t hash = 0x9e3779b97f4a7c15ull;
-    for (const std::size_t id : ids) hash = Mix(hash ^ id);
+    uint64_t hash = SplitMix64::kGoldenGamma;
+    for (const std::size_t id : ids) hash = SplitMix64Mix(hash ^ id);
     constexpr double kNudge = 0x1p-37;  // 7.3e-12
-    return radius * (1.0 + kNudge * double(hash >> 11) * 0x1p-53);
-  }
-
-  // SplitMix64's finaliser.
-  static uint64_t Mix(uint64_t x) {
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
+    return radius * (1.0 + kNudge * UnitFromBits(hash));
   }
 };
 

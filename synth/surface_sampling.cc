@@ -5,26 +5,10 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "core/split_mix.h"
 
 namespace ento3d {
 namespace {
-
-// SplitMix64: a tiny, good generator, cheap to seed once per face.
-class SplitMix64 {
- public:
-  explicit SplitMix64(uint64_t seed) : state_(seed) {}
-  uint64_t Next() {
-    uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [0, 1).
-  double Uniform() { return (Next() >> 11) * 0x1.0p-53; }
-
- private:
-  uint64_t state_;
-};
 
 double FaceArea(const TriangleMesh& mesh, size_t f) {
   const Eigen::Vector3i& face = mesh.faces[f];
