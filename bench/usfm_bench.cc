@@ -474,6 +474,10 @@ int main(int argc, char** argv) {
         args.key_images.empty() || args.key_images == "klt" ||
             args.key_images == "pcp" || args.key_images == "plain",
         "--key-images ", args.key_images, ": use klt, pcp or plain");
+    Require<OptionError>(args.verify.empty() || args.verify == "essential" ||
+                             args.verify == "fundamental",
+                         "--verify ", args.verify,
+                         ": use essential or fundamental");
     std::unique_ptr<Camera> camera;
     if (truth && !args.guess_focal)
       camera = std::make_unique<Camera>(truth->cameras().begin()->second);
