@@ -193,7 +193,8 @@ int main(int argc, char** argv) {
     std::vector<SetRow> rows;
     for (FeatureDetector detector :
          {FeatureDetector::kFast, FeatureDetector::kShiTomasi,
-          FeatureDetector::kHessian, FeatureDetector::kSift}) {
+          FeatureDetector::kHessian, FeatureDetector::kSift,
+          FeatureDetector::kVlfeatSift}) {
       for (bool hog : {false, true}) {
         const FeatureSet set{detector, hog};
         SetRow row;

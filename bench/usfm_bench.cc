@@ -9,7 +9,8 @@
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
-//              [--window 10] [--max-features 8000] [--root-sift]
+//              [--window 10] [--max-features 8000] [--root-sift] [--detector
+//              sift|vlfeat-sift|...]
 //              [--refine-given]
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
@@ -85,6 +86,8 @@ struct Args {
   double scale_weight = -1;     // sfm.scale_weight_exponent (< 0: default)
   double final_tolerance = -1;  // sfm.final_function_tolerance (< 0: default)
   std::string key_images;       // "", klt, pcp or plain
+  std::string detector;         // features.detector by name ("": default)
+  bool fix_distortion = false;  // sfm.refine_extra_params = false
 };
 
 struct Row {
@@ -162,9 +165,12 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   options.block_match_consecutive = args.blocks;
   if (args.window > 0) options.pairs.window = args.window;
   if (args.max_features > 0) options.features.max_features = args.max_features;
+  if (!args.detector.empty())
+    options.features.detector = ParseFeatureDetector(args.detector);
   options.features.root_sift = args.root_sift;
   if (camera && !args.refine_given)
     options.sfm.refine_focal_length = options.sfm.refine_extra_params = false;
+  if (args.fix_distortion) options.sfm.refine_extra_params = false;
   if (args.growth >= 0) options.sfm.global_growth_ratio = args.growth;
   if (args.tolerance >= 0)
     options.sfm.intermediate_function_tolerance = args.tolerance;
@@ -441,6 +447,10 @@ int main(int argc, char** argv) {
       args.final_rounds = std::stoi(next());
     else if (a == "--blocks")
       args.blocks = true;
+    else if (a == "--fix-distortion")
+      args.fix_distortion = true;
+    else if (a == "--detector")
+      args.detector = next();
     else if (a == "--key-images")
       args.key_images = next();
     else if (a == "--colmap-matcher")
@@ -484,8 +494,12 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     Row ours;
     ours.method =
-        std::string("ento3d sfm (") + (args.root_sift ? "rootsift" : "sift") +
-        (args.klt ? " + klt" : "") + (args.blocks ? " + blocks" : "") +
+        std::string("ento3d sfm (") +
+        FeatureDetectorName(args.detector.empty()
+                                ? FeatureOptions().detector
+                                : ParseFeatureDetector(args.detector)) +
+        (args.root_sift ? ", root" : "") + (args.klt ? " + klt" : "") +
+        (args.blocks ? " + blocks" : "") +
         (args.key_images.empty() ? "" : ", " + args.key_images + " keys") +
         ", queue 15/6" +
         (camera ? (args.refine_given ? ", given K refined)" : ", given K)")

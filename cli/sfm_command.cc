@@ -173,9 +173,11 @@ void AddSfmCommand(CLI::App& app) {
                   "image's EXIF, else 1.2 x the larger image side)");
   cmd->add_flag("--fix-intrinsics", options->fix_intrinsics,
                 "Hold focal length and distortion instead of refining them");
-  cmd->add_option("--detector", options->detector,
-                  "fast, shi-tomasi, hessian or sift")
-      ->check(CLI::IsMember({"fast", "shi-tomasi", "hessian", "sift"}))
+  cmd->add_option(
+         "--detector", options->detector,
+         "fast, shi-tomasi, hessian, sift (OpenCV's) or vlfeat-sift (COLMAP's)")
+      ->check(CLI::IsMember(
+          {"fast", "shi-tomasi", "hessian", "sift", "vlfeat-sift"}))
       ->capture_default_str();
   cmd->add_flag("--hog", s.features.add_hog,
                 "Append HOG descriptors (mixed features)");

@@ -14,5 +14,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPHOTO2 REQUIRED IMPORTED_TARGET libgphoto2)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 pkg_check_modules(EXIF REQUIRED IMPORTED_TARGET libexif)
+# VLFeat (libvlfeat-dev) has no CMake or pkg-config file.
+find_path(VLFEAT_INCLUDE_DIR vl/sift.h REQUIRED)
+find_library(VLFEAT_LIBRARY vl REQUIRED)
+add_library(VLFeat::vl UNKNOWN IMPORTED)
+set_target_properties(VLFeat::vl PROPERTIES
+  IMPORTED_LOCATION "${VLFEAT_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${VLFEAT_INCLUDE_DIR}")
 # CGAL and PCL are found in mesh/ only: they are heavy and no other module may
 # include them.

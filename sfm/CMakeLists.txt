@@ -21,6 +21,7 @@ add_library(ento3d_sfm
   pair_selection.cc
   sequence_sfm.cc
   exif_focal.cc
+  vlfeat_sift.cc
 )
 target_link_libraries(ento3d_sfm PUBLIC ento3d_core PRIVATE Ceres::ceres nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # Features, tracking and geometry of the uncalibrated SfM.
@@ -28,6 +29,8 @@ target_link_libraries(ento3d_sfm PUBLIC opencv_imgproc opencv_features2d
                       PRIVATE opencv_calib3d opencv_objdetect opencv_video)
 # Starting intrinsics from the images' EXIF.
 target_link_libraries(ento3d_sfm PRIVATE PkgConfig::EXIF)
+# SIFT as COLMAP's CPU extractor computes it.
+target_link_libraries(ento3d_sfm PRIVATE VLFeat::vl)
 
 ento3d_add_test(sfm rig_bundle_adjustment SOURCES rig_bundle_adjustment_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
@@ -36,6 +39,7 @@ ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test
 ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm vlfeat_sift SOURCES vlfeat_sift_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_repeatability SOURCES feature_repeatability_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm model_picture SOURCES model_picture_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm klt_matching SOURCES klt_matching_test.cc LIBS ento3d_sfm)

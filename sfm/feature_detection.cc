@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "sfm/hessian_detector.h"
+#include "sfm/vlfeat_sift.h"
 
 namespace ento3d {
 namespace {
@@ -76,6 +77,27 @@ void KeepStrongest(int max_features, double min_distance,
     keypoints->resize(max_features);
 }
 
+// The strongest `max_features` keypoints and their descriptor rows,
+// strongest first.
+void KeepStrongestRows(int max_features, std::vector<cv::KeyPoint>* keypoints,
+                       cv::Mat* descriptors) {
+  std::vector<int> order(keypoints->size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return (*keypoints)[a].response > (*keypoints)[b].response;
+  });
+  if (static_cast<int>(order.size()) > max_features) order.resize(max_features);
+  std::vector<cv::KeyPoint> kept;
+  cv::Mat rows(static_cast<int>(order.size()), descriptors->cols,
+               descriptors->type());
+  for (size_t i = 0; i < order.size(); ++i) {
+    kept.push_back((*keypoints)[order[i]]);
+    descriptors->row(order[i]).copyTo(rows.row(static_cast<int>(i)));
+  }
+  *keypoints = std::move(kept);
+  *descriptors = rows;
+}
+
 // HOG over a 32x32 window centred on each point (image padded by
 // reflection so that every window exists), one unit row per point.
 cv::Mat HogDescriptors(const cv::Mat& gray,
@@ -119,6 +141,27 @@ void RootNormaliseRows(cv::Mat* rows) {
   }
 }
 
+// Unit rows (RootSIFT when asked), HOG appended for mixed features.
+void FinishDescriptors(const cv::Mat& gray, const FeatureOptions& options,
+                       ImageFeatures* features) {
+  if (features->keypoints.empty()) {
+    features->descriptors = cv::Mat(0, 128, CV_32F);
+    return;
+  }
+  features->descriptors.convertTo(features->descriptors, CV_32F);
+  if (options.root_sift)
+    RootNormaliseRows(&features->descriptors);
+  else
+    NormaliseRows(&features->descriptors);
+  if (options.add_hog) {
+    cv::Mat hog = HogDescriptors(gray, features->keypoints);
+    NormaliseRows(&hog);
+    hog *= options.hog_weight;
+    cv::hconcat(features->descriptors, hog, features->descriptors);
+    NormaliseRows(&features->descriptors);
+  }
+}
+
 }  // namespace
 
 FeatureDetector ParseFeatureDetector(const std::string& name) {
@@ -126,8 +169,10 @@ FeatureDetector ParseFeatureDetector(const std::string& name) {
   if (name == "shi-tomasi") return FeatureDetector::kShiTomasi;
   if (name == "hessian") return FeatureDetector::kHessian;
   if (name == "sift") return FeatureDetector::kSift;
-  throw OptionError(StrCat("unknown feature detector '", name,
-                           "'; use fast, shi-tomasi, hessian or sift"));
+  if (name == "vlfeat-sift") return FeatureDetector::kVlfeatSift;
+  throw OptionError(
+      StrCat("unknown feature detector '", name,
+             "'; use fast, shi-tomasi, hessian, sift or vlfeat-sift"));
 }
 
 std::string FeatureDetectorName(FeatureDetector detector) {
@@ -140,6 +185,8 @@ std::string FeatureDetectorName(FeatureDetector detector) {
       return "hessian";
     case FeatureDetector::kSift:
       return "sift";
+    case FeatureDetector::kVlfeatSift:
+      return "vlfeat-sift";
   }
   return "?";
 }
@@ -187,6 +234,15 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
   Require(gray.channels() == 1, "feature detection needs a grey or BGR image");
 
   ImageFeatures features;
+  if (options.detector == FeatureDetector::kVlfeatSift) {
+    VlfeatSiftOptions vlfeat;
+    vlfeat.peak_threshold = options.sift_contrast_threshold / 3;
+    DetectVlfeatSift(gray, vlfeat, &features.keypoints, &features.descriptors);
+    KeepStrongestRows(options.max_features, &features.keypoints,
+                      &features.descriptors);
+    FinishDescriptors(gray, options, &features);
+    return features;
+  }
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features, 3,
                                             options.sift_contrast_threshold);
   if (options.detector == FeatureDetector::kSift) {
@@ -213,22 +269,7 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
     // scales, upright.
     sift->compute(gray, features.keypoints, features.descriptors);
   }
-  if (features.keypoints.empty()) {
-    features.descriptors = cv::Mat(0, 128, CV_32F);
-    return features;
-  }
-  features.descriptors.convertTo(features.descriptors, CV_32F);
-  if (options.root_sift)
-    RootNormaliseRows(&features.descriptors);
-  else
-    NormaliseRows(&features.descriptors);
-  if (options.add_hog) {
-    cv::Mat hog = HogDescriptors(gray, features.keypoints);
-    NormaliseRows(&hog);
-    hog *= options.hog_weight;
-    cv::hconcat(features.descriptors, hog, features.descriptors);
-    NormaliseRows(&features.descriptors);
-  }
+  FinishDescriptors(gray, options, &features);
   return features;
 }
 

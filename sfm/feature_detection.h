@@ -1,8 +1,8 @@
 // Feature points and descriptors for uncalibrated SfM: FAST, Shi-Tomasi
 // (minimum eigenvalue) and our Hessian-determinant detector, each with a
 // gradient-histogram descriptor, optionally concatenated with HOG ("mixed
-// features", as the mobile-phone SfM paper combines them), and OpenCV's SIFT
-// as the reference.
+// features", as the mobile-phone SfM paper combines them), OpenCV's SIFT as
+// the reference, and VLFeat's SIFT (what COLMAP uses).
 #pragma once
 
 #include <string>
@@ -12,9 +12,10 @@
 
 namespace ento3d {
 
-enum class FeatureDetector { kFast, kShiTomasi, kHessian, kSift };
+enum class FeatureDetector { kFast, kShiTomasi, kHessian, kSift, kVlfeatSift };
 
-// "fast", "shi-tomasi", "hessian", "sift"; throws OptionError otherwise.
+// "fast", "shi-tomasi", "hessian", "sift" (OpenCV's), "vlfeat-sift";
+// throws OptionError otherwise.
 FeatureDetector ParseFeatureDetector(const std::string& name);
 std::string FeatureDetectorName(FeatureDetector detector);
 
@@ -41,7 +42,9 @@ struct FeatureOptions {
   // Hessian: octaves of the box-filter scale space.
   int hessian_octaves = 4;
   // SIFT: contrast threshold (OpenCV's default 0.04 keeps few points on
-  // dark, low-contrast objects).
+  // dark, low-contrast objects). VLFeat's SIFT uses a third of it as its
+  // peak threshold, which is what OpenCV's final test amounts to (COLMAP's
+  // 0.02 / 3 for 0.02).
   double sift_contrast_threshold = 0.02;
   // Descriptor support diameter (pixels) for corner detectors without scale.
   double corner_size_px = 6.0;

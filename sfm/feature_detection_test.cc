@@ -108,7 +108,8 @@ INSTANTIATE_TEST_SUITE_P(
                       WarpCase{FeatureDetector::kShiTomasi, true, 0, 1.0},
                       WarpCase{FeatureDetector::kHessian, false, 3, 1.15},
                       WarpCase{FeatureDetector::kHessian, true, 0, 1.15},
-                      WarpCase{FeatureDetector::kSift, false, 30, 1.2}));
+                      WarpCase{FeatureDetector::kSift, false, 30, 1.2},
+                      WarpCase{FeatureDetector::kVlfeatSift, false, 30, 1.2}));
 
 TEST(HessianDetectorTest, FindsBlobsAtTheirScale) {
   cv::Mat image(200, 400, CV_8UC1, cv::Scalar(0));
@@ -131,7 +132,9 @@ TEST(HessianDetectorTest, FindsBlobsAtTheirScale) {
   EXPECT_GT(large->size, 1.8 * small->size);
 }
 
-TEST(FeatureDetectionTest, SiftPointsSitOnTheirBlobs) {
+class SiftBlobTest : public ::testing::TestWithParam<FeatureDetector> {};
+
+TEST_P(SiftBlobTest, PointsSitOnTheirBlobs) {
   // Gaussian blobs at known sub-pixel centres (OpenCV convention: pixel
   // centres at integers). Unbiased points land on them on average.
   cv::Mat image(240, 320, CV_32F, cv::Scalar(0.2));
@@ -148,7 +151,9 @@ TEST(FeatureDetectionTest, SiftPointsSitOnTheirBlobs) {
       }
   cv::Mat image8;
   image.convertTo(image8, CV_8U, 255.0);
-  const ImageFeatures features = DetectFeatures(image8, FeatureOptions{});
+  FeatureOptions options;
+  options.detector = GetParam();
+  const ImageFeatures features = DetectFeatures(image8, options);
   cv::Point2d mean_offset(0, 0);
   int found = 0;
   for (const cv::Point2d& c : centres) {
@@ -168,6 +173,10 @@ TEST(FeatureDetectionTest, SiftPointsSitOnTheirBlobs) {
   EXPECT_NEAR(mean_offset.x, 0.0, 0.06);
   EXPECT_NEAR(mean_offset.y, 0.0, 0.06);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothSifts, SiftBlobTest,
+                         ::testing::Values(FeatureDetector::kSift,
+                                           FeatureDetector::kVlfeatSift));
 
 TEST(FeatureDetectionTest, RootSiftIsTheSquareRootOfTheL1NormalisedHistogram) {
   const cv::Mat image = TexturedImage(240, 180, 3);
@@ -201,6 +210,8 @@ TEST(FeatureDetectionTest, RejectsBadInput) {
   EXPECT_THROW(DetectFeatures(TexturedImage(64, 64, 1), options), OptionError);
   EXPECT_THROW(ParseFeatureDetector("surf"), OptionError);
   EXPECT_EQ(ParseFeatureDetector("hessian"), FeatureDetector::kHessian);
+  EXPECT_EQ(ParseFeatureDetector("vlfeat-sift"), FeatureDetector::kVlfeatSift);
+  EXPECT_EQ(FeatureDetectorName(FeatureDetector::kVlfeatSift), "vlfeat-sift");
 }
 
 TEST(FeatureMatchingTest, RatioTestDropsAmbiguousMatches) {

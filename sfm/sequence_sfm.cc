@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <map>
 #include <set>
@@ -184,10 +185,26 @@ SequenceSfmSummary RunSequenceSfm(
   std::vector<SfmView> views(keys.size());
   {
     Progress progress("sfm features", static_cast<long>(keys.size()));
+    // VLFeat's SIFT runs on one thread (OpenCV's detectors use all), so its
+    // images are detected in parallel.
+    const bool parallel =
+        frame_features.empty() &&
+        options.features.detector == FeatureDetector::kVlfeatSift;
+    std::vector<std::exception_ptr> errors(keys.size());
+#pragma omp parallel for schedule(dynamic) if (parallel)
     for (size_t i = 0; i < keys.size(); ++i) {
-      features[i] = frame_features.empty()
-                        ? DetectFeatures(gray[keys[i]], options.features)
-                        : std::move(frame_features[keys[i]]);
+      try {
+        features[i] = frame_features.empty()
+                          ? DetectFeatures(gray[keys[i]], options.features)
+                          : std::move(frame_features[keys[i]]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      progress.Advance();
+    }
+    for (const std::exception_ptr& error : errors)
+      if (error) std::rethrow_exception(error);
+    for (size_t i = 0; i < keys.size(); ++i) {
       SfmView& view = views[i];
       view.name = names[keys[i]];
       float smallest = HUGE_VALF;
@@ -203,7 +220,6 @@ SequenceSfmSummary RunSequenceSfm(
         view.colors.emplace_back(bgr[2], bgr[1], bgr[0]);
       }
       summary.features += static_cast<long>(view.keypoints.size());
-      progress.Advance();
     }
   }
   summary.feature_seconds += Seconds(clock);
