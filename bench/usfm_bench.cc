@@ -14,7 +14,8 @@
 //              [--refine-given]
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
-//              [--contrast 0.02] [--max-reproj 4] [--final-rounds 2]
+//              [--contrast 0.02] [--max-reproj 2] [--pnp-error 4]
+//              [--final-rounds 2]
 //              [--verify essential|fundamental] [--scale-weight 1]
 //              [--final-tolerance 1e-6]
 //              [--key-images klt|pcp|plain] (select key images first: KLT
@@ -81,6 +82,7 @@ struct Args {
   double loss_scale = -1;  // sfm.loss_scale_px (< 0: default)
   double contrast = -1;    // features.sift_contrast_threshold (< 0: default)
   double max_reproj = -1;  // sfm.max_reprojection_px (< 0: default)
+  double pnp_error = -1;   // sfm.registration_max_error_px (< 0: default)
   int final_rounds = -1;   // sfm.final_rounds (< 0: default)
   std::string verify;      // verify.model: "essential", "fundamental" or ""
   double scale_weight = -1;     // sfm.scale_weight_exponent (< 0: default)
@@ -181,6 +183,8 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   if (args.contrast >= 0)
     options.features.sift_contrast_threshold = args.contrast;
   if (args.max_reproj >= 0) options.sfm.max_reprojection_px = args.max_reproj;
+  if (args.pnp_error >= 0)
+    options.sfm.registration_max_error_px = args.pnp_error;
   if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
   if (args.final_tolerance > 0)
     options.sfm.final_function_tolerance = args.final_tolerance;
@@ -435,6 +439,8 @@ int main(int argc, char** argv) {
       args.loss_scale = std::stod(next());
     else if (a == "--contrast")
       args.contrast = std::stod(next());
+    else if (a == "--pnp-error")
+      args.pnp_error = std::stod(next());
     else if (a == "--max-reproj")
       args.max_reproj = std::stod(next());
     else if (a == "--final-tolerance")

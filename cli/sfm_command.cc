@@ -220,7 +220,10 @@ void AddSfmCommand(CLI::App& app) {
                   "Fewest reconstructed points to register an image")
       ->capture_default_str();
   cmd->add_option("--max-error", s.sfm.max_reprojection_px,
-                  "Reprojection threshold, pixels")
+                  "Observations reprojecting farther are not used, pixels")
+      ->capture_default_str();
+  cmd->add_option("--pnp-error", s.sfm.registration_max_error_px,
+                  "RANSAC threshold of each new image's PnP, pixels")
       ->capture_default_str();
   cmd->add_option("--threads", s.sfm.num_threads, "Ceres threads")
       ->capture_default_str();

@@ -178,7 +178,7 @@ class PartBuilder {
     const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
     const bool ok = cv::solvePnPRansac(
         object, image, identity, cv::noArray(), rvec, tvec, false, 500,
-        static_cast<float>(options_.max_reprojection_px / Focal()), 0.999,
+        static_cast<float>(options_.registration_max_error_px / Focal()), 0.999,
         inliers, cv::SOLVEPNP_EPNP);
     if (!ok || inliers.rows < options_.min_common_points) {
       LogDebug("sfm: ", views_[view].name, ": PnP found ", inliers.rows,
@@ -471,9 +471,11 @@ bool ImageQueueSfmOptions::Check(std::string* error) const {
                " >= 1, part images ", min_part_images, " >= 2");
     return false;
   }
-  if (!(max_reprojection_px > 0) || !(init_max_error_px > 0) ||
-      !(init_min_angle_deg >= 0) || !(min_triangulation_angle_deg >= 0)) {
+  if (!(max_reprojection_px > 0) || !(registration_max_error_px > 0) ||
+      !(init_max_error_px > 0) || !(init_min_angle_deg >= 0) ||
+      !(min_triangulation_angle_deg >= 0)) {
     *error = StrCat("reprojection threshold ", max_reprojection_px,
+                    " px, registration threshold ", registration_max_error_px,
                     " px and initial pair threshold ", init_max_error_px,
                     " px must be > 0 and angles ", init_min_angle_deg, ", ",
                     min_triangulation_angle_deg, " degrees >= 0");

@@ -62,8 +62,19 @@ struct ImageQueueSfmOptions {
   // whole model then grows flipped (templeRing: 150 degrees off at 4 px,
   // 0.4 at 1 px).
   double init_max_error_px = 1.0;
-  // Observations above this reprojection error (pixels) are not used.
-  double max_reprojection_px = 4.0;
+  // Observations above this reprojection error (pixels) are not used. 2
+  // rather than COLMAP's 4: matches a pixel or two off (to a neighbouring
+  // point) pass the pairs' 2 px verification and, within 4 px, pull on the
+  // poses even through the robust loss. Mean rotation errors (degrees,
+  // bench/usfm_bench --guess-focal) with 2 against 4: over-flights ovfA
+  // 0.0086 / 0.0154, ovfB 0.0268 / 0.0492; orbits seqA 0.0052 / 0.0052,
+  // seqB 0.0106 / 0.0112, seqC 0.0067 / 0.0077; templeRing (given K)
+  // 0.1007 / 0.1081. Applied only in the final adjustments, 2 px gave ovfB
+  // 0.0422: the part must grow with it.
+  double max_reprojection_px = 2.0;
+  // RANSAC threshold of a new image's PnP (pixels): early in a part the
+  // poses and intrinsics leave true observations farther off.
+  double registration_max_error_px = 4.0;
   // Points seen under a smaller angle are not triangulated (degrees).
   double min_triangulation_angle_deg = 1.0;
   // Candidates (most visible points first) tried in a round before the

@@ -47,14 +47,18 @@ struct SyntheticScene {
 // shuffled order); pairs within `window` are matched by the true
 // correspondences, except across `break_after` (no overlap there). With
 // `scaled_noise` each keypoint has a detection scale of 1, 2, 4 or 8 and
-// noise of that many times `noise_px`, as a detector's would.
+// noise of that many times `noise_px`, as a detector's would. A share
+// `misplaced_share` of keypoints sits `misplaced_px` off in a random
+// direction: a match to a neighbouring point that verification let pass.
 SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
                          int break_after, unsigned seed, double focal = 600,
                          double half_size = 1, double noise_px = 0.3,
-                         bool scaled_noise = false) {
+                         bool scaled_noise = false, double misplaced_share = 0,
+                         double misplaced_px = 0) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> cube(-half_size, half_size);
   std::normal_distribution<double> noise(0, noise_px);
+  std::uniform_real_distribution<double> unit(0, 1);
   const Camera camera = TestCamera(focal);
   std::vector<Eigen::Vector3d> points(1500);
   for (auto& p : points)
@@ -75,6 +79,10 @@ SyntheticScene MakeScene(const std::vector<Rigid3>& poses, int window,
       if (!camera.Project(poses[v] * points[p], &xy)) continue;
       const double scale = scaled_noise ? double(1 << (random() % 4)) : 1.0;
       xy += scale * Eigen::Vector2d(noise(random), noise(random));
+      if (misplaced_share > 0 && unit(random) < misplaced_share) {
+        const double angle = 2 * M_PI * unit(random);
+        xy += misplaced_px * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+      }
       if (xy.x() < 0 || xy.y() < 0 || xy.x() > kWidth || xy.y() > kHeight)
         continue;
       index[v][p] = static_cast<int>(view.keypoints.size());
@@ -182,9 +190,10 @@ TEST(ImageQueueSfmTest, NarrowFieldOfViewDoesNotStartFlipped) {
     ASSERT_EQ(summary.parts.size(), 1u);
     EXPECT_EQ(summary.parts[0].reconstruction.images().size(), 10u);
     EXPECT_LT(MaxRotationErrorDeg(summary.parts[0].reconstruction, scene), 0.5);
-    // The old threshold reaches the failure (so the scene does test it).
+    // The old thresholds reach the failure (so the scene does test it).
     ImageQueueSfmOptions loose;
     loose.init_max_error_px = 4;
+    loose.max_reprojection_px = 4;
     const ImageQueueSfmSummary flipped =
         RunImageQueueSfm(TestCamera(focal), scene.views, scene.pairs, loose);
     ASSERT_FALSE(flipped.parts.empty());
@@ -286,6 +295,32 @@ TEST(ImageQueueSfmTest, WeightingByDetectionScaleGivesBetterPoses) {
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
   EXPECT_NE(message.find("scale weight"), std::string::npos);
+}
+
+TEST(ImageQueueSfmTest, ObservationsOffByAFewPixelsAreLeftOut) {
+  // 8% of keypoints 3 px off: within 4 px they pull on the poses, within
+  // 2 px (the default) they are left out (max rotation error 0.022 against
+  // 0.044 degrees when written).
+  const SyntheticScene scene =
+      MakeScene(ArcPoses(20, 5, -50), 4, 100, 9, 600, 1, 0.3, false, 0.08, 3.0);
+  auto error_deg = [&](double max_reprojection_px) {
+    ImageQueueSfmOptions options;
+    options.max_reprojection_px = max_reprojection_px;
+    const ImageQueueSfmSummary summary =
+        RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
+    EXPECT_EQ(summary.parts.size(), 1u);
+    return summary.parts.empty()
+               ? 180.0
+               : MaxRotationErrorDeg(summary.parts[0].reconstruction, scene);
+  };
+  const double loose = error_deg(4.0);
+  const double tight = error_deg(ImageQueueSfmOptions().max_reprojection_px);
+  EXPECT_LT(tight, 0.8 * loose) << tight << " vs " << loose;
+  ImageQueueSfmOptions bad;
+  bad.registration_max_error_px = 0;
+  std::string message;
+  EXPECT_FALSE(bad.Check(&message));
+  EXPECT_NE(message.find("registration threshold 0"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, RejectsBadInput) {
