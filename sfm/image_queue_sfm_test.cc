@@ -268,6 +268,18 @@ TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
   EXPECT_NE(message.find("final function tolerance"), std::string::npos);
 }
 
+// The scene reconstructed with `options` (from the true camera) as one
+// part, and that part's largest rotation error (180 when there is none).
+double OnePartMaxRotationErrorDeg(const SyntheticScene& scene,
+                                  const ImageQueueSfmOptions& options) {
+  const ImageQueueSfmSummary summary =
+      RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
+  EXPECT_EQ(summary.parts.size(), 1u);
+  return summary.parts.empty()
+             ? 180.0
+             : MaxRotationErrorDeg(summary.parts[0].reconstruction, scene);
+}
+
 // Keypoints found at coarse scales are less precise: weighting residuals
 // by 1 / scale (the default) gives better poses than weighting them all
 // the same, and 1 / sqrt(scale) lies between.
@@ -277,12 +289,7 @@ TEST(ImageQueueSfmTest, WeightingByDetectionScaleGivesBetterPoses) {
   auto error_deg = [&](double exponent) {
     ImageQueueSfmOptions options;
     options.scale_weight_exponent = exponent;
-    const ImageQueueSfmSummary summary =
-        RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
-    EXPECT_EQ(summary.parts.size(), 1u);
-    return summary.parts.empty()
-               ? 180.0
-               : MaxRotationErrorDeg(summary.parts[0].reconstruction, scene);
+    return OnePartMaxRotationErrorDeg(scene, options);
   };
   const double unweighted = error_deg(0.0);
   const double square_root = error_deg(0.5);
@@ -306,12 +313,7 @@ TEST(ImageQueueSfmTest, ObservationsOffByAFewPixelsAreLeftOut) {
   auto error_deg = [&](double max_reprojection_px) {
     ImageQueueSfmOptions options;
     options.max_reprojection_px = max_reprojection_px;
-    const ImageQueueSfmSummary summary =
-        RunImageQueueSfm(TestCamera(), scene.views, scene.pairs, options);
-    EXPECT_EQ(summary.parts.size(), 1u);
-    return summary.parts.empty()
-               ? 180.0
-               : MaxRotationErrorDeg(summary.parts[0].reconstruction, scene);
+    return OnePartMaxRotationErrorDeg(scene, options);
   };
   const double loose = error_deg(4.0);
   const double tight = error_deg(ImageQueueSfmOptions().max_reprojection_px);
