@@ -44,10 +44,22 @@ std::vector<std::pair<int, int>> SelectPairs(
   }
   if (options.preselect_partners > 0) {
     std::vector<cv::Mat> strongest(n);
-    for (int i = 0; i < n; ++i)
-      strongest[i] = features[i].descriptors.rowRange(
-          0,
-          std::min(features[i].descriptors.rows, options.preselect_features));
+    for (int i = 0; i < n; ++i) {
+      const cv::Mat& rows = features[i].descriptors;
+      const int kept = std::min(rows.rows, options.preselect_features);
+      if (!options.preselect_finest) {
+        strongest[i] = rows.rowRange(0, kept);
+        continue;
+      }
+      std::vector<int> order(rows.rows);
+      for (int k = 0; k < rows.rows; ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+        return features[i].keypoints[x].size < features[i].keypoints[y].size;
+      });
+      strongest[i] = cv::Mat(kept, rows.cols, rows.type());
+      for (int k = 0; k < kept; ++k)
+        rows.row(order[k]).copyTo(strongest[i].row(k));
+    }
     // score[a][b]: cheap matches between a and b.
     std::vector<std::vector<int>> score(n, std::vector<int>(n, 0));
     MatchOptions cheap;

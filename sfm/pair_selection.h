@@ -34,15 +34,25 @@ struct PairSelectionOptions {
   // orbits seqA 0.0093 -> 0.0051, seqB 0.0087 -> 0.0109, seqC 0.0107 ->
   // 0.0086; the two-strip over-flight ovfA 0.0590 -> 0.0269.
   int preselect_partners = 6;
-  // Strongest features per image the preselection matches.
+  // Features per image the preselection matches.
   int preselect_features = 256;
+  // ... those of the finest detection scale (smallest `size`) rather than
+  // the strongest: COLMAP's feature order (finest octave first) gave more
+  // verified pairs on the over-flight ovfB (1175 against 1144 with the
+  // same features reversed). Mean rotation errors (degrees, usfm_bench
+  // --guess-focal, one run each, finest against strongest): over-flights
+  // ovfB 0.0197 / 0.0268 (1167 against 1143 verified pairs), ovfA 0.0090
+  // / 0.0086; orbits seqA 0.0051 / 0.0052, seqB 0.0106 / 0.0106, seqC
+  // 0.0066 / 0.0067.
+  bool preselect_finest = true;
   // Fewest preselection matches a partner needs.
   int preselect_min_matches = 12;
   bool Check(std::string* error) const;
 };
 
-// Pairs (a < b), sorted, without repeats. `features` must be sorted by
-// decreasing response (DetectFeatures returns them so).
+// Pairs (a < b), sorted, without repeats. Unless preselect_finest,
+// `features` must be sorted by decreasing response (DetectFeatures returns
+// them so).
 std::vector<std::pair<int, int>> SelectPairs(
     const std::vector<ImageFeatures>& features,
     const PairSelectionOptions& options);

@@ -81,6 +81,35 @@ TEST(PairSelectionTest, PartnersCloseTheLoopTheWindowMisses) {
   EXPECT_EQ(windowed.size(), 24u * 10 - 55);  // 10 each, fewer at the end
 }
 
+// Coarse, strong points of each image's own and 30 fine, weak ones that
+// images 0 and 7 share: preselecting on the finest features pairs 0 with
+// 7, on the strongest it cannot.
+TEST(PairSelectionTest, PreselectionMatchesTheFinestFeatures) {
+  cv::RNG rng(3);
+  cv::Mat shared(30, 128, CV_32F);
+  rng.fill(shared, cv::RNG::NORMAL, 0, 1);
+  std::vector<ImageFeatures> images(12);
+  for (int i = 0; i < 12; ++i) {
+    cv::Mat d(330, 128, CV_32F);
+    rng.fill(d, cv::RNG::NORMAL, 0, 1);
+    for (int r = 0; r < 330; ++r) {
+      const bool fine = r >= 300;
+      if (fine && (i == 0 || i == 7)) shared.row(r - 300).copyTo(d.row(r));
+      cv::normalize(d.row(r), d.row(r));
+      images[i].keypoints.emplace_back(static_cast<float>(r),
+                                       static_cast<float>(i),
+                                       fine ? 2.0f : 16.0f, -1.0f, 400.0f - r);
+    }
+    images[i].descriptors = d;
+  }
+  PairSelectionOptions options;
+  options.window = 1;
+  options.preselect_partners = 1;
+  EXPECT_TRUE(HasPair(SelectPairs(images, options), 0, 7));
+  options.preselect_finest = false;
+  EXPECT_FALSE(HasPair(SelectPairs(images, options), 0, 7));
+}
+
 // A ring whose views are matched to their next two, plus the failure modes
 // the loop check is for: a strongly "verified" pair across the ring from
 // repeated texture (its rotation is that of the mirror view), and a weak
