@@ -43,12 +43,13 @@ std::vector<std::pair<int, int>> SelectPairs(
         pairs.emplace(a, b);
   }
   if (options.preselect_partners > 0) {
-    std::vector<cv::Mat> strongest(n);
+    // Per image, the rows the preselection matches.
+    std::vector<cv::Mat> preselected(n);
     for (int i = 0; i < n; ++i) {
       const cv::Mat& rows = features[i].descriptors;
       const int kept = std::min(rows.rows, options.preselect_features);
       if (!options.preselect_finest) {
-        strongest[i] = rows.rowRange(0, kept);
+        preselected[i] = rows.rowRange(0, kept);
         continue;
       }
       std::vector<int> order(rows.rows);
@@ -56,9 +57,9 @@ std::vector<std::pair<int, int>> SelectPairs(
       std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
         return features[i].keypoints[x].size < features[i].keypoints[y].size;
       });
-      strongest[i] = cv::Mat(kept, rows.cols, rows.type());
+      preselected[i] = cv::Mat(kept, rows.cols, rows.type());
       for (int k = 0; k < kept; ++k)
-        rows.row(order[k]).copyTo(strongest[i].row(k));
+        rows.row(order[k]).copyTo(preselected[i].row(k));
     }
     // score[a][b]: cheap matches between a and b.
     std::vector<std::vector<int>> score(n, std::vector<int>(n, 0));
@@ -66,7 +67,7 @@ std::vector<std::pair<int, int>> SelectPairs(
     for (int a = 0; a < n; ++a)
       for (int b = a + 1; b < n; ++b)
         score[a][b] = score[b][a] = static_cast<int>(
-            MatchDescriptors(strongest[a], strongest[b], cheap).size());
+            MatchDescriptors(preselected[a], preselected[b], cheap).size());
     for (int a = 0; a < n; ++a) {
       std::vector<std::pair<int, int>> ranked;  // (-score, b)
       for (int b = 0; b < n; ++b)

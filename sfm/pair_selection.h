@@ -1,9 +1,9 @@
 // Which image pairs to match: the next `window` images of each (a
 // sequence), optionally the ends of a closed ring, and optionally the
 // partners a cheap preselection finds among all pairs by matching only the
-// strongest few features of each image (so that revisits and unordered
-// sets are matched without the cost of exhaustive matching); and, after
-// verification, which pairs to trust: loops of relative rotations must
+// finest (or strongest) few features of each image (so that revisits and
+// unordered sets are matched without the cost of exhaustive matching); and,
+// after verification, which pairs to trust: loops of relative rotations must
 // close, so that pairs matched on repeated or symmetric texture (which pass
 // an epipolar check with many inliers) do not tie far-apart views together.
 #pragma once
