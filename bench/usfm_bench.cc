@@ -88,7 +88,7 @@ struct Args {
   double scale_weight = -1;     // sfm.scale_weight_exponent (< 0: default)
   double final_tolerance = -1;  // sfm.final_function_tolerance (< 0: default)
   std::string key_images;       // "", klt, pcp or plain
-  std::string detector;         // features.detector by name ("": default)
+  FeatureDetector detector = FeatureOptions().detector;  // --detector NAME
   bool fix_distortion = false;  // sfm.refine_extra_params = false
 };
 
@@ -167,8 +167,7 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   options.block_match_consecutive = args.blocks;
   if (args.window > 0) options.pairs.window = args.window;
   if (args.max_features > 0) options.features.max_features = args.max_features;
-  if (!args.detector.empty())
-    options.features.detector = ParseFeatureDetector(args.detector);
+  options.features.detector = args.detector;
   options.features.root_sift = args.root_sift;
   if (camera && !args.refine_given)
     options.sfm.refine_focal_length = options.sfm.refine_extra_params = false;
@@ -455,9 +454,14 @@ int main(int argc, char** argv) {
       args.blocks = true;
     else if (a == "--fix-distortion")
       args.fix_distortion = true;
-    else if (a == "--detector")
-      args.detector = next();
-    else if (a == "--key-images")
+    else if (a == "--detector") {
+      try {
+        args.detector = ParseFeatureDetector(next());
+      } catch (const OptionError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+      }
+    } else if (a == "--key-images")
       args.key_images = next();
     else if (a == "--colmap-matcher")
       args.colmap_matcher = next();
@@ -500,10 +504,7 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     Row ours;
     ours.method =
-        std::string("ento3d sfm (") +
-        FeatureDetectorName(args.detector.empty()
-                                ? FeatureOptions().detector
-                                : ParseFeatureDetector(args.detector)) +
+        std::string("ento3d sfm (") + FeatureDetectorName(args.detector) +
         (args.root_sift ? ", root" : "") + (args.klt ? " + klt" : "") +
         (args.blocks ? " + blocks" : "") +
         (args.key_images.empty() ? "" : ", " + args.key_images + " keys") +
