@@ -17,7 +17,8 @@
 //              [--contrast 0.02] [--max-reproj 2] [--pnp-error 4]
 //              [--final-rounds 2]
 //              [--verify essential|fundamental] [--scale-weight 1]
-//              [--final-tolerance 1e-6]
+//              [--final-tolerance 1e-6] [--ransac-seed 0] (RANSAC sees the
+//              matches shuffled by this seed: reruns show the spread)
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -90,6 +91,7 @@ struct Args {
   std::string key_images;       // "", klt, pcp or plain
   FeatureDetector detector = FeatureOptions().detector;  // --detector NAME
   bool fix_distortion = false;  // sfm.refine_extra_params = false
+  unsigned ransac_seed = 0;     // verify.ransac_seed (0: matches in order)
 };
 
 struct Row {
@@ -99,6 +101,9 @@ struct Row {
   double rotation_median_deg = NAN, centre_median_mm = NAN, centre_max_mm = NAN;
   // Self-calibration: the model's mean focal length against the truth's.
   double focal_error_pct = NAN;
+  // The model's first distortion parameter (k1; NaN without one): the
+  // weak mode of an over-flight's self-calibration.
+  double distortion_k1 = NAN;
   std::vector<double> extract_s, match_s, map_s, total_s, key_s;
   std::vector<double> cpu_s;  // user + system CPU seconds of the whole run
   double peak_mb = 0;
@@ -135,6 +140,9 @@ void Score(const Reconstruction& model, const Reconstruction* truth, Row* row) {
     const double f = model.cameras().begin()->second.MeanFocalLength();
     const double t = truth->cameras().begin()->second.MeanFocalLength();
     row->focal_error_pct = 100.0 * (f - t) / t;
+    const std::vector<double> extra =
+        model.cameras().begin()->second.ExtraParams();
+    if (!extra.empty()) row->distortion_k1 = extra.front();
   }
   if (std::getenv("USFM_BENCH_PER_IMAGE"))
     for (const ImagePoseError& e : metrics.images)
@@ -193,6 +201,7 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
     options.verify.model = VerificationModel::kFundamental;
   else if (args.verify == "essential")
     options.verify.model = VerificationModel::kEssential;
+  options.verify.ransac_seed = args.ransac_seed;
   if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
@@ -366,21 +375,24 @@ void Print(const std::vector<Row>& rows) {
   std::printf(
       "\n| method | images | keys | registered | parts | points | reproj px | "
       "rot median deg | rot mean deg | rot max deg | centre median mm | "
-      "centre max mm | focal err %% | extract s | key images s | match s | map "
+      "centre max mm | focal err %% | k1 | extract s | key images s | match s "
+      "| map "
       "s | total s | "
       "CPU s | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      "---|---|---|---|---|---|---|\n");
+      "---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     std::printf(
         "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.4f | %.4f | %.4f | "
-        "%.2f | %.2f | %+.3f | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f | %.0f "
+        "%.2f | %.2f | %+.3f | %+.2e | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f "
+        "| %.0f "
         "|\n",
         r.method.c_str(), r.images, r.keys ? r.keys : r.images, r.registered,
         r.parts, r.points, r.reprojection_px, r.rotation_median_deg,
         r.rotation_mean_deg, r.rotation_max_deg, r.centre_median_mm,
-        r.centre_max_mm, r.focal_error_pct, Median(r.extract_s),
-        r.key_s.empty() ? 0.0 : Median(r.key_s), Median(r.match_s),
-        Median(r.map_s), Median(r.total_s), Median(r.cpu_s), r.peak_mb);
+        r.centre_max_mm, r.focal_error_pct, r.distortion_k1,
+        Median(r.extract_s), r.key_s.empty() ? 0.0 : Median(r.key_s),
+        Median(r.match_s), Median(r.map_s), Median(r.total_s), Median(r.cpu_s),
+        r.peak_mb);
   std::printf(
       "\ncores: %u; times are medians of the runs, wall clock "
       "(stage columns) and user+system CPU of the whole run\n",
@@ -454,6 +466,8 @@ int main(int argc, char** argv) {
       args.blocks = true;
     else if (a == "--fix-distortion")
       args.fix_distortion = true;
+    else if (a == "--ransac-seed")
+      args.ransac_seed = static_cast<unsigned>(std::stoul(next()));
     else if (a == "--detector") {
       try {
         args.detector = ParseFeatureDetector(next());

@@ -224,5 +224,33 @@ TEST(FeatureMatchingTest, RatioTestDropsAmbiguousMatches) {
   EXPECT_EQ(matches[0], std::make_pair(1, 2));
 }
 
+TEST(FeatureMatchingTest, ShuffledRansacKeepsTheInliersInTheirOrder) {
+  // 150 points seen from two cameras 1 unit apart; every fifth point is
+  // moved 20 px off its epipolar line in b. Any seed must find the same
+  // inliers, and report them as the given matches, in the given order.
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<Eigen::Vector2d> a, b;
+  for (int i = 0; i < 150; ++i) {
+    const Eigen::Vector3d x(unit(random), unit(random), 6 + unit(random));
+    a.push_back(x.head<2>() / x.z());
+    b.push_back(Eigen::Vector2d(x.x() - 1, x.y()) / x.z() +
+                Eigen::Vector2d(0, i % 5 ? 0.0 : 0.02));
+  }
+  std::vector<std::pair<int, int>> matches;
+  for (int i = 0; i < 150; ++i) matches.emplace_back(i, i);
+  VerifyOptions options;
+  for (const unsigned seed : {0u, 1u, 9u}) {
+    options.ransac_seed = seed;
+    const VerifiedPair pair = VerifyMatches(a, b, matches, 1000.0, options);
+    ASSERT_TRUE(pair.verified) << "seed " << seed;
+    EXPECT_EQ(pair.inliers.size(), 120u) << "seed " << seed;
+    for (size_t k = 0; k < pair.inliers.size(); ++k) {
+      EXPECT_NE(pair.inliers[k].first % 5, 0) << "seed " << seed;
+      if (k > 0) EXPECT_LT(pair.inliers[k - 1].first, pair.inliers[k].first);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ento3d

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <tuple>
 #include <unordered_map>
 
@@ -177,8 +179,16 @@ VerifiedPair VerifyMatches(const std::vector<Eigen::Vector2d>& points_a,
                        " px must be > 0");
   VerifiedPair result;
   if (static_cast<int>(matches.size()) < options.min_inliers) return result;
+  // order[k]: the match RANSAC sees k-th.
+  std::vector<size_t> order(matches.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  if (options.ransac_seed != 0) {
+    std::mt19937 rng(options.ransac_seed);
+    std::shuffle(order.begin(), order.end(), rng);
+  }
   std::vector<cv::Point2d> a, b;
-  for (const auto& [i, j] : matches) {
+  for (const size_t k : order) {
+    const auto& [i, j] = matches[k];
     a.emplace_back(points_a[i].x(), points_a[i].y());
     b.emplace_back(points_b[j].x(), points_b[j].y());
   }
@@ -195,9 +205,11 @@ VerifiedPair VerifyMatches(const std::vector<Eigen::Vector2d>& points_a,
   if (model.rows < 3 || mask.empty()) return result;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) result.model(r, c) = model.at<double>(r, c);
+  std::vector<bool> inlier(matches.size(), false);
+  for (size_t k = 0; k < order.size(); ++k)
+    inlier[order[k]] = mask.at<uchar>(static_cast<int>(k)) != 0;
   for (size_t k = 0; k < matches.size(); ++k)
-    if (mask.at<uchar>(static_cast<int>(k)))
-      result.inliers.push_back(matches[k]);
+    if (inlier[k]) result.inliers.push_back(matches[k]);
   result.verified =
       static_cast<int>(result.inliers.size()) >= options.min_inliers;
   return result;

@@ -51,6 +51,11 @@ struct VerifyOptions {
   double confidence = 0.999;
   // Fewest inliers for the pair to count as verified.
   int min_inliers = 15;
+  // 0: RANSAC sees the matches in their given order. Otherwise it sees them
+  // shuffled by this seed: OpenCV's RANSAC draws its samples from a fixed
+  // seed, so only a different order gives different draws, and reruns with
+  // several seeds show how much a reconstruction depends on them.
+  unsigned ransac_seed = 0;
   bool Check(std::string* error) const;
 };
 
