@@ -9,8 +9,8 @@
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
 //              [--guess-focal] [--partners 6] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
-//              [--window 10] [--max-features 8000] [--root-sift] [--detector
-//              sift|vlfeat-sift|...]
+//              [--window 10] [--quadratic | --no-quadratic] [--max-features
+//              8000] [--root-sift] [--detector sift|vlfeat-sift|...]
 //              [--refine-given]
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
@@ -71,6 +71,7 @@ struct Args {
   bool klt = false;      // consecutive images matched by KLT tracking
   bool blocks = false;   // ... or by block matching
   int window = 0;        // pairs.window (0: the default)
+  int quadratic = -1;    // pairs.quadratic_overlap (< 0: the default)
   int max_features = 0;  // features.max_features (0: the default)
   bool root_sift = FeatureOptions().root_sift;
   // A given calibration is held fixed unless this is set (refining fx and
@@ -174,6 +175,7 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   options.track_consecutive = args.klt;
   options.block_match_consecutive = args.blocks;
   if (args.window > 0) options.pairs.window = args.window;
+  if (args.quadratic >= 0) options.pairs.quadratic_overlap = args.quadratic;
   if (args.max_features > 0) options.features.max_features = args.max_features;
   options.features.detector = args.detector;
   options.features.root_sift = args.root_sift;
@@ -432,6 +434,8 @@ int main(int argc, char** argv) {
       args.klt = true;
     else if (a == "--max-features")
       args.max_features = std::stoi(next());
+    else if (a == "--quadratic" || a == "--no-quadratic")
+      args.quadratic = a == "--quadratic";
     else if (a == "--window")
       args.window = std::stoi(next());
     else if (a == "--root-sift")

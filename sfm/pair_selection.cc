@@ -37,6 +37,11 @@ std::vector<std::pair<int, int>> SelectPairs(
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b <= std::min(n - 1, a + options.window); ++b)
       pairs.emplace(a, b);
+  if (options.quadratic_overlap && options.window > 0) {
+    for (int a = 0; a < n; ++a)
+      for (long gap = 1; a + gap < n; gap *= 2)
+        if (gap > options.window) pairs.emplace(a, static_cast<int>(a + gap));
+  }
   if (options.close_loop) {
     for (int a = 0; a < std::min(n, options.window); ++a)
       for (int b = std::max(a + 1, n - options.window); b < n; ++b)

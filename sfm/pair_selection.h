@@ -27,6 +27,10 @@ struct PairSelectionOptions {
   int window = 10;
   // Also the first `window` with the last `window` images.
   bool close_loop = false;
+  // Also each image with those 2^k after it beyond the window (16, 32, 64,
+  // ... for a window of 10), as COLMAP's sequential matcher's quadratic
+  // overlap: points followed over a longer baseline make longer tracks.
+  bool quadratic_overlap = false;
   // Per image, the best partners by preselection (0: no preselection).
   // These pairs close loops (an orbit's end with its start) and join the
   // strips of an over-flight, which a window alone never matches. Mean

@@ -81,6 +81,23 @@ TEST(PairSelectionTest, PartnersCloseTheLoopTheWindowMisses) {
   EXPECT_EQ(windowed.size(), 24u * 10 - 55);  // 10 each, fewer at the end
 }
 
+// The quadratic overlap adds each image's partners 2^k ahead beyond the
+// window (16, 32 for a window of 10 in 40 images), and nothing else.
+TEST(PairSelectionTest, QuadraticOverlapAddsPowersOfTwoBeyondTheWindow) {
+  const std::vector<ImageFeatures> images = OrbitFeatures(40);
+  PairSelectionOptions options;
+  options.preselect_partners = 0;
+  const size_t windowed = SelectPairs(images, options).size();
+  options.quadratic_overlap = true;
+  const std::vector<std::pair<int, int>> pairs = SelectPairs(images, options);
+  EXPECT_TRUE(HasPair(pairs, 0, 16));
+  EXPECT_TRUE(HasPair(pairs, 0, 32));
+  EXPECT_TRUE(HasPair(pairs, 23, 39));
+  EXPECT_FALSE(HasPair(pairs, 0, 12));
+  EXPECT_FALSE(HasPair(pairs, 8, 40 - 1));  // 31 apart
+  EXPECT_EQ(pairs.size(), windowed + (40 - 16) + (40 - 32));
+}
+
 // Coarse, strong points of each image's own and 30 fine, weak ones that
 // images 0 and 7 share: preselecting on the finest features pairs 0 with
 // 7, on the strongest it cannot.
