@@ -199,9 +199,14 @@ void AddSfmCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--close-loop", s.pairs.close_loop,
                 "Also match the last images with the first (rings)");
+  cmd->add_flag("--quadratic-overlap,!--no-quadratic-overlap",
+                s.pairs.quadratic_overlap,
+                "Also match each image with those 2^k after it beyond the "
+                "window (16, 32, 64, ...), as COLMAP's sequential matcher")
+      ->capture_default_str();
   cmd->add_option("--partners", s.pairs.preselect_partners,
                   "Also match each image with its N best partners found by "
-                  "matching the strongest features of all pairs (0: off)")
+                  "matching the finest features of all pairs (0: off)")
       ->capture_default_str();
   cmd->add_flag("--key-images", s.select_key_images,
                 "Select key images first (dense sequences)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <unordered_map>
 
 #include <opencv2/features2d.hpp>
@@ -81,21 +82,16 @@ void KeepStrongest(int max_features, double min_distance,
 // strongest first.
 void KeepStrongestRows(int max_features, std::vector<cv::KeyPoint>* keypoints,
                        cv::Mat* descriptors) {
-  std::vector<int> order(keypoints->size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return (*keypoints)[a].response > (*keypoints)[b].response;
-  });
-  if (static_cast<int>(order.size()) > max_features) order.resize(max_features);
+  const std::vector<int> order = KeypointOrder(
+      *keypoints,
+      [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+        return a.response > b.response;
+      },
+      max_features);
   std::vector<cv::KeyPoint> kept;
-  cv::Mat rows(static_cast<int>(order.size()), descriptors->cols,
-               descriptors->type());
-  for (size_t i = 0; i < order.size(); ++i) {
-    kept.push_back((*keypoints)[order[i]]);
-    descriptors->row(order[i]).copyTo(rows.row(static_cast<int>(i)));
-  }
+  for (const int i : order) kept.push_back((*keypoints)[i]);
   *keypoints = std::move(kept);
-  *descriptors = rows;
+  *descriptors = RowsInOrder(*descriptors, order);
 }
 
 // HOG over a 32x32 window centred on each point (image padded by
@@ -221,6 +217,26 @@ bool FeatureOptions::Check(std::string* error) const {
   }
   HessianDetectorOptions hessian{hessian_threshold, hessian_octaves};
   return hessian.Check(error);
+}
+
+std::vector<int> KeypointOrder(
+    const std::vector<cv::KeyPoint>& keypoints,
+    const std::function<bool(const cv::KeyPoint&, const cv::KeyPoint&)>& before,
+    int count) {
+  std::vector<int> order(keypoints.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return before(keypoints[a], keypoints[b]);
+  });
+  if (static_cast<int>(order.size()) > count) order.resize(std::max(0, count));
+  return order;
+}
+
+cv::Mat RowsInOrder(const cv::Mat& rows, const std::vector<int>& order) {
+  cv::Mat out(static_cast<int>(order.size()), rows.cols, rows.type());
+  for (size_t i = 0; i < order.size(); ++i)
+    rows.row(order[i]).copyTo(out.row(static_cast<int>(i)));
+  return out;
 }
 
 ImageFeatures DetectFeatures(const cv::Mat& image,

@@ -5,6 +5,7 @@
 // the reference, and VLFeat's SIFT (what COLMAP uses).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,16 @@ struct ImageFeatures {
   // non-negative square roots of L1-normalised histograms.
   cv::Mat descriptors;
 };
+
+// The indices of `keypoints` sorted by `before` (ties keep their order),
+// at most `count` of them: which features to keep, or to try first.
+std::vector<int> KeypointOrder(
+    const std::vector<cv::KeyPoint>& keypoints,
+    const std::function<bool(const cv::KeyPoint&, const cv::KeyPoint&)>& before,
+    int count);
+
+// Rows `order[0]`, `order[1]`, ... of `rows`, copied into a new matrix.
+cv::Mat RowsInOrder(const cv::Mat& rows, const std::vector<int>& order);
 
 // Detects and describes features in an 8-bit image (grey or BGR). Throws
 // OptionError for bad options, Error for an empty image.

@@ -57,14 +57,13 @@ std::vector<std::pair<int, int>> SelectPairs(
         preselected[i] = rows.rowRange(0, kept);
         continue;
       }
-      std::vector<int> order(rows.rows);
-      for (int k = 0; k < rows.rows; ++k) order[k] = k;
-      std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-        return features[i].keypoints[x].size < features[i].keypoints[y].size;
-      });
-      preselected[i] = cv::Mat(kept, rows.cols, rows.type());
-      for (int k = 0; k < kept; ++k)
-        rows.row(order[k]).copyTo(preselected[i].row(k));
+      preselected[i] = RowsInOrder(
+          rows, KeypointOrder(
+                    features[i].keypoints,
+                    [](const cv::KeyPoint& x, const cv::KeyPoint& y) {
+                      return x.size < y.size;
+                    },
+                    kept));
     }
     // score[a][b]: cheap matches between a and b.
     std::vector<std::vector<int>> score(n, std::vector<int>(n, 0));
