@@ -11,7 +11,7 @@
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
 //              [--window 10] [--quadratic | --no-quadratic] [--max-features
 //              8000] [--root-sift] [--detector sift|vlfeat-sift|...]
-//              [--refine-given]
+//              [--border-margin SIGMAS] [--refine-given]
 //              [--growth 1.6] [--tolerance 1e-4] [--min-angle 1]
 //              [--loss cauchy|huber|none] [--loss-scale 2]
 //              [--contrast 0.02] [--max-reproj 2] [--pnp-error 4]
@@ -68,11 +68,12 @@ struct Args {
   double loop_deg = 0;  // 0: the default
   bool colmap = true, truth = true, guess_focal = false;
   std::string colmap_matcher = "exhaustive";  // or "sequential"
-  bool klt = false;      // consecutive images matched by KLT tracking
-  bool blocks = false;   // ... or by block matching
-  int window = 0;        // pairs.window (0: the default)
-  int quadratic = -1;    // pairs.quadratic_overlap (< 0: the default)
-  int max_features = 0;  // features.max_features (0: the default)
+  bool klt = false;           // consecutive images matched by KLT tracking
+  bool blocks = false;        // ... or by block matching
+  int window = 0;             // pairs.window (0: the default)
+  int quadratic = -1;         // pairs.quadratic_overlap (< 0: the default)
+  double border_margin = -1;  // features.border_margin_sigmas (< 0: default)
+  int max_features = 0;       // features.max_features (0: the default)
   bool root_sift = FeatureOptions().root_sift;
   // A given calibration is held fixed unless this is set (refining fx and
   // fy of a PINHOLE camera apart drifts their ratio).
@@ -176,6 +177,8 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   options.block_match_consecutive = args.blocks;
   if (args.window > 0) options.pairs.window = args.window;
   if (args.quadratic >= 0) options.pairs.quadratic_overlap = args.quadratic;
+  if (args.border_margin >= 0)
+    options.features.border_margin_sigmas = args.border_margin;
   if (args.max_features > 0) options.features.max_features = args.max_features;
   options.features.detector = args.detector;
   options.features.root_sift = args.root_sift;
@@ -434,6 +437,8 @@ int main(int argc, char** argv) {
       args.klt = true;
     else if (a == "--max-features")
       args.max_features = std::stoi(next());
+    else if (a == "--border-margin")
+      args.border_margin = std::stod(next());
     else if (a == "--quadratic" || a == "--no-quadratic")
       args.quadratic = a == "--quadratic";
     else if (a == "--window")

@@ -210,6 +210,11 @@ bool FeatureOptions::Check(std::string* error) const {
                     " must be in (0, 1)");
     return false;
   }
+  if (!(border_margin_sigmas >= 0 && border_margin_sigmas <= 20)) {
+    *error = StrCat("border margin ", border_margin_sigmas,
+                    " sigmas must be in [0, 20]");
+    return false;
+  }
   if (!(min_distance_px >= 0) || !(corner_size_px >= 2)) {
     *error = StrCat("min distance ", min_distance_px, " must be >= 0 and ",
                     "corner size ", corner_size_px, " >= 2 pixels");
@@ -239,6 +244,27 @@ cv::Mat RowsInOrder(const cv::Mat& rows, const std::vector<int>& order) {
   return out;
 }
 
+namespace {
+
+// Indices of the points at least `margin_sigmas` of their sigma (half their
+// size) inside every border of an image of `size` (OpenCV's convention:
+// the image spans -0.5 .. size - 0.5).
+std::vector<int> InsideBorder(const std::vector<cv::KeyPoint>& keypoints,
+                              const cv::Size& size, double margin_sigmas) {
+  std::vector<int> inside;
+  for (int i = 0; i < static_cast<int>(keypoints.size()); ++i) {
+    const cv::KeyPoint& kp = keypoints[i];
+    const double margin = margin_sigmas * kp.size / 2;
+    const double left = kp.pt.x + 0.5, top = kp.pt.y + 0.5;
+    if (left >= margin && top >= margin && size.width - left >= margin &&
+        size.height - top >= margin)
+      inside.push_back(i);
+  }
+  return inside;
+}
+
+}  // namespace
+
 ImageFeatures DetectFeatures(const cv::Mat& image,
                              const FeatureOptions& options) {
   std::string error;
@@ -254,6 +280,14 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
     VlfeatSiftOptions vlfeat;
     vlfeat.peak_threshold = options.sift_contrast_threshold / 3;
     DetectVlfeatSift(gray, vlfeat, &features.keypoints, &features.descriptors);
+    if (options.border_margin_sigmas > 0) {
+      const std::vector<int> inside = InsideBorder(
+          features.keypoints, gray.size(), options.border_margin_sigmas);
+      std::vector<cv::KeyPoint> kept;
+      for (const int i : inside) kept.push_back(features.keypoints[i]);
+      features.keypoints = std::move(kept);
+      features.descriptors = RowsInOrder(features.descriptors, inside);
+    }
     KeepStrongestRows(options.max_features, &features.keypoints,
                       &features.descriptors);
     FinishDescriptors(gray, options, &features);
@@ -263,6 +297,13 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
                                             options.sift_contrast_threshold);
   if (options.detector == FeatureDetector::kSift) {
     sift->detect(gray, features.keypoints);
+    if (options.border_margin_sigmas > 0) {
+      std::vector<cv::KeyPoint> kept;
+      for (const int i : InsideBorder(features.keypoints, gray.size(),
+                                      options.border_margin_sigmas))
+        kept.push_back(features.keypoints[i]);
+      features.keypoints = std::move(kept);
+    }
     KeepStrongest(options.max_features, 0.0, &features.keypoints);
     sift->compute(gray, features.keypoints, features.descriptors);
     // OpenCV's SIFT detects on the image upsampled 2x (centre-aligned:

@@ -47,6 +47,12 @@ struct FeatureOptions {
   // peak threshold, which is what OpenCV's final test amounts to (COLMAP's
   // 0.02 / 3 for 0.02).
   double sift_contrast_threshold = 0.02;
+  // SIFT (both): points nearer an image border than this many of their
+  // scales (sigma, half the keypoint size) are dropped (0: none). The
+  // detector's blur sees the border's padding there, which moves coarse
+  // points (off by up to 0.01 px on average at the corners of ovfB against
+  // VLFeat's).
+  double border_margin_sigmas = 0.0;
   // Descriptor support diameter (pixels) for corner detectors without scale.
   double corner_size_px = 6.0;
   // RootSIFT (Arandjelovic and Zisserman 2012, as COLMAP normalises its

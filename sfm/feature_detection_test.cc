@@ -214,6 +214,43 @@ TEST(FeatureDetectionTest, RejectsBadInput) {
   EXPECT_EQ(FeatureDetectorName(FeatureDetector::kVlfeatSift), "vlfeat-sift");
 }
 
+// With a border margin, no SIFT point lies nearer a border than that many
+// of its sigmas (half its size); without one, some do: the blobs reach the
+// image's edges.
+TEST(FeatureDetectionTest, BorderMarginKeepsPointsAwayFromTheEdges) {
+  const cv::Mat image = TexturedImage(200, 160, 5);
+  for (const FeatureDetector detector :
+       {FeatureDetector::kSift, FeatureDetector::kVlfeatSift}) {
+    FeatureOptions options;
+    options.detector = detector;
+    // Distance to the nearest border in sigmas (OpenCV's convention: the
+    // image spans -0.5 .. size - 0.5).
+    auto nearest_in_sigmas = [&](const ImageFeatures& features) {
+      double nearest = HUGE_VAL;
+      for (const cv::KeyPoint& kp : features.keypoints) {
+        const double x = kp.pt.x + 0.5, y = kp.pt.y + 0.5;
+        const double d = std::min({x, y, image.cols - x, image.rows - y});
+        nearest = std::min(nearest, d / (kp.size / 2));
+      }
+      return nearest;
+    };
+    const ImageFeatures all = DetectFeatures(image, options);
+    options.border_margin_sigmas = 3;
+    const ImageFeatures inside = DetectFeatures(image, options);
+    const std::string name = FeatureDetectorName(detector);
+    EXPECT_LT(nearest_in_sigmas(all), 2.5) << name;
+    // 0.3 sigma of slack: OpenCV's points are moved by 0.25 px afterwards.
+    EXPECT_GE(nearest_in_sigmas(inside), 2.7) << name;
+    EXPECT_LT(inside.keypoints.size(), all.keypoints.size()) << name;
+    EXPECT_GT(inside.keypoints.size(), all.keypoints.size() / 2) << name;
+    EXPECT_EQ(inside.descriptors.rows,
+              static_cast<int>(inside.keypoints.size()));
+  }
+  FeatureOptions bad;
+  bad.border_margin_sigmas = -1;
+  EXPECT_THROW(DetectFeatures(image, bad), OptionError);
+}
+
 TEST(FeatureMatchingTest, RatioTestDropsAmbiguousMatches) {
   // b holds two copies of a's first row: a's row 0 has no clear nearest
   // neighbour (ratio test fails), a's row 1 matches b's row 2.
