@@ -184,6 +184,11 @@ void AddSfmCommand(CLI::App& app) {
   cmd->add_option("--max-features", s.features.max_features,
                   "Most features per image")
       ->capture_default_str();
+  cmd->add_option("--border-margin", s.features.border_margin_sigmas,
+                  "SIFT points nearer an image border than this many of "
+                  "their sigmas are dropped (the blur sees the padding)")
+      ->check(CLI::Range(0.0, 20.0))
+      ->capture_default_str();
   cmd->add_flag("--root-sift", s.features.root_sift,
                 "RootSIFT descriptors (square roots of L1-normalised "
                 "histograms, as COLMAP) instead of L2-normalised ones");

@@ -30,7 +30,12 @@ struct PairSelectionOptions {
   // Also each image with those 2^k after it beyond the window (16, 32, 64,
   // ... for a window of 10), as COLMAP's sequential matcher's quadratic
   // overlap: points followed over a longer baseline make longer tracks.
-  bool quadratic_overlap = false;
+  // Mean rotation errors (degrees, usfm_bench --guess-focal, with / without):
+  // over-flight ovfB over RANSAC seeds 0-3 (--ransac-seed) 0.0173 / 0.0197,
+  // 0.0203 / 0.0232, 0.0189 / 0.0211, 0.0208 / 0.0228; ovfS5 0.0124 /
+  // 0.0136, ovfA 0.0094 / 0.0090; orbits seqA 0.0046 / 0.0051, seqB 0.0095
+  // / 0.0106, seqC 0.0082 / 0.0066. ovfB: 1267 verified pairs against 1166.
+  bool quadratic_overlap = true;
   // Per image, the best partners by preselection (0: no preselection).
   // These pairs close loops (an orbit's end with its start) and join the
   // strips of an over-flight, which a window alone never matches. Mean

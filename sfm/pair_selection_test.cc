@@ -67,7 +67,7 @@ bool HasPair(const std::vector<std::pair<int, int>>& pairs, int a, int b) {
 // preselection finds close the loop between the orbit's end and its start.
 TEST(PairSelectionTest, PartnersCloseTheLoopTheWindowMisses) {
   const std::vector<ImageFeatures> orbit = OrbitFeatures(24);
-  PairSelectionOptions options;  // the defaults: window 10, 6 partners
+  PairSelectionOptions options;  // the defaults: window 10 (+16), 6 partners
   const std::vector<std::pair<int, int>> pairs = SelectPairs(orbit, options);
   EXPECT_TRUE(HasPair(pairs, 0, 1));
   EXPECT_TRUE(HasPair(pairs, 0, 10));
@@ -76,6 +76,7 @@ TEST(PairSelectionTest, PartnersCloseTheLoopTheWindowMisses) {
   EXPECT_TRUE(HasPair(pairs, 0, 23));
   EXPECT_TRUE(HasPair(pairs, 1, 23));
   options.preselect_partners = 0;
+  options.quadratic_overlap = false;
   const std::vector<std::pair<int, int>> windowed = SelectPairs(orbit, options);
   EXPECT_FALSE(HasPair(windowed, 0, 23));
   EXPECT_EQ(windowed.size(), 24u * 10 - 55);  // 10 each, fewer at the end
@@ -87,6 +88,7 @@ TEST(PairSelectionTest, QuadraticOverlapAddsPowersOfTwoBeyondTheWindow) {
   const std::vector<ImageFeatures> images = OrbitFeatures(40);
   PairSelectionOptions options;
   options.preselect_partners = 0;
+  options.quadratic_overlap = false;
   const size_t windowed = SelectPairs(images, options).size();
   options.quadratic_overlap = true;
   const std::vector<std::pair<int, int>> pairs = SelectPairs(images, options);
