@@ -49,9 +49,14 @@ struct FeatureOptions {
   double sift_contrast_threshold = 0.02;
   // SIFT (both): points nearer an image border than this many of their
   // scales (sigma, half the keypoint size) are dropped (0: none). The
-  // detector's blur sees the border's padding there, which moves coarse
-  // points (off by up to 0.01 px on average at the corners of ovfB against
-  // VLFeat's).
+  // detector's blur sees the border's padding there: on ovfB our points
+  // within 2-3 sigma of a border sit 0.04-0.10 px inward of COLMAP's
+  // (VLFeat), farther in they agree to 0.003 px. Off, as it helped no more
+  // than the run-to-run spread: mean rotation errors (degrees, usfm_bench
+  // --guess-focal, one run each) on ovfB 0.0197 / 0.0196 / 0.0185 / 0.0172
+  // / 0.0227 with margins 0 / 2 / 3 / 4 / 6 (other RANSAC seeds at margin 0:
+  // 0.0211-0.0232); margin 4 against 0 elsewhere: ovfA 0.0086 / 0.0090,
+  // but ovfS5 0.0169 / 0.0136 and the orbit seqA 0.0054 / 0.0051.
   double border_margin_sigmas = 0.0;
   // Descriptor support diameter (pixels) for corner detectors without scale.
   double corner_size_px = 6.0;
