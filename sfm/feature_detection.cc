@@ -80,6 +80,16 @@ void KeepStrongest(int max_features, double min_distance,
 
 // The strongest `max_features` keypoints and their descriptor rows,
 // strongest first.
+// keypoints[indices[0]], keypoints[indices[1]], ...
+std::vector<cv::KeyPoint> KeypointsAt(
+    const std::vector<cv::KeyPoint>& keypoints,
+    const std::vector<int>& indices) {
+  std::vector<cv::KeyPoint> out;
+  out.reserve(indices.size());
+  for (const int i : indices) out.push_back(keypoints[i]);
+  return out;
+}
+
 void KeepStrongestRows(int max_features, std::vector<cv::KeyPoint>* keypoints,
                        cv::Mat* descriptors) {
   const std::vector<int> order = KeypointOrder(
@@ -88,9 +98,7 @@ void KeepStrongestRows(int max_features, std::vector<cv::KeyPoint>* keypoints,
         return a.response > b.response;
       },
       max_features);
-  std::vector<cv::KeyPoint> kept;
-  for (const int i : order) kept.push_back((*keypoints)[i]);
-  *keypoints = std::move(kept);
+  *keypoints = KeypointsAt(*keypoints, order);
   *descriptors = RowsInOrder(*descriptors, order);
 }
 
@@ -283,9 +291,7 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
     if (options.border_margin_sigmas > 0) {
       const std::vector<int> inside = InsideBorder(
           features.keypoints, gray.size(), options.border_margin_sigmas);
-      std::vector<cv::KeyPoint> kept;
-      for (const int i : inside) kept.push_back(features.keypoints[i]);
-      features.keypoints = std::move(kept);
+      features.keypoints = KeypointsAt(features.keypoints, inside);
       features.descriptors = RowsInOrder(features.descriptors, inside);
     }
     KeepStrongestRows(options.max_features, &features.keypoints,
@@ -298,11 +304,9 @@ ImageFeatures DetectFeatures(const cv::Mat& image,
   if (options.detector == FeatureDetector::kSift) {
     sift->detect(gray, features.keypoints);
     if (options.border_margin_sigmas > 0) {
-      std::vector<cv::KeyPoint> kept;
-      for (const int i : InsideBorder(features.keypoints, gray.size(),
-                                      options.border_margin_sigmas))
-        kept.push_back(features.keypoints[i]);
-      features.keypoints = std::move(kept);
+      features.keypoints = KeypointsAt(
+          features.keypoints, InsideBorder(features.keypoints, gray.size(),
+                                           options.border_margin_sigmas));
     }
     KeepStrongest(options.max_features, 0.0, &features.keypoints);
     sift->compute(gray, features.keypoints, features.descriptors);
