@@ -49,9 +49,13 @@ struct FeatureOptions {
   double sift_contrast_threshold = 0.02;
   // SIFT (both): points nearer an image border than this many of their
   // scales (sigma, half the keypoint size) are dropped (0: none). The
-  // detector's blur sees the border's padding there: on ovfB our points
-  // within 2-3 sigma of a border sit 0.04-0.10 px inward of COLMAP's
-  // (VLFeat), farther in they agree to 0.003 px. Off, as it helped no more
+  // detector's blur sees the border's padding there. Both SIFTs move an
+  // isolated Gaussian blob (sigma 1.5-5 px) 1.5 / 2 / 2.5 sigma from the
+  // border inward by 0.13-0.50 / 0.04-0.25 / 0.01-0.06 px, OpenCV's more
+  // than VLFeat's, and from 3 sigma on by at most 0.024 px; a self-calibration
+  // reads inward shifts at the edges as barrel distortion (k1 < 0). On ovfB
+  // our points within 2-3 sigma of a border sit 0.04-0.10 px inward of
+  // COLMAP's, farther in they agree to 0.003 px. Off, as it helped no more
   // than the run-to-run spread: mean rotation errors (degrees, usfm_bench
   // --guess-focal, one run each) on ovfB 0.0197 / 0.0196 / 0.0185 / 0.0172
   // / 0.0227 with margins 0 / 2 / 3 / 4 / 6 (other RANSAC seeds at margin 0:
