@@ -380,17 +380,15 @@ void Print(const std::vector<Row>& rows) {
   std::printf(
       "\n| method | images | keys | registered | parts | points | reproj px | "
       "rot median deg | rot mean deg | rot max deg | centre median mm | "
-      "centre max mm | focal err %% | k1 | extract s | key images s | match s "
-      "| map "
-      "s | total s | "
-      "CPU s | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      "---|---|---|---|---|---|---|---|\n");
+      "centre max mm | focal err %% | k1 | extract s | key images s | "
+      "match s | map s | total s | CPU s | peak MB |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|"
+      "---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     std::printf(
         "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.4f | %.4f | %.4f | "
-        "%.2f | %.2f | %+.3f | %+.2e | %.1f | %.2f | %.1f | %.1f | %.1f | %.1f "
-        "| %.0f "
-        "|\n",
+        "%.2f | %.2f | %+.3f | %+.2e | %.1f | %.2f | %.1f | %.1f | %.1f | "
+        "%.1f | %.0f |\n",
         r.method.c_str(), r.images, r.keys ? r.keys : r.images, r.registered,
         r.parts, r.points, r.reprojection_px, r.rotation_median_deg,
         r.rotation_mean_deg, r.rotation_max_deg, r.centre_median_mm,

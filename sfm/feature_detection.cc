@@ -78,8 +78,6 @@ void KeepStrongest(int max_features, double min_distance,
     keypoints->resize(max_features);
 }
 
-// The strongest `max_features` keypoints and their descriptor rows,
-// strongest first.
 // keypoints[indices[0]], keypoints[indices[1]], ...
 std::vector<cv::KeyPoint> KeypointsAt(
     const std::vector<cv::KeyPoint>& keypoints,
@@ -90,6 +88,8 @@ std::vector<cv::KeyPoint> KeypointsAt(
   return out;
 }
 
+// The strongest `max_features` keypoints and their descriptor rows,
+// strongest first.
 void KeepStrongestRows(int max_features, std::vector<cv::KeyPoint>* keypoints,
                        cv::Mat* descriptors) {
   const std::vector<int> order = KeypointOrder(
