@@ -19,6 +19,8 @@
 //              [--verify essential|fundamental] [--scale-weight 1]
 //              [--final-tolerance 1e-6] [--ransac-seed 0] (RANSAC sees the
 //              matches shuffled by this seed: reruns show the spread)
+//              [--focal-factor 1.2] (guessed focal / longer side)
+//              [--verify-error 2] (verification threshold, pixels)
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -94,6 +96,8 @@ struct Args {
   FeatureDetector detector = FeatureOptions().detector;  // --detector NAME
   bool fix_distortion = false;  // sfm.refine_extra_params = false
   unsigned ransac_seed = 0;     // verify.ransac_seed (0: matches in order)
+  double focal_factor = -1;     // focal_guess_factor (< 0: the default)
+  double verify_error = -1;     // verify.max_error_px (< 0: the default)
 };
 
 struct Row {
@@ -198,6 +202,8 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   if (args.pnp_error >= 0)
     options.sfm.registration_max_error_px = args.pnp_error;
   if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
+  if (args.focal_factor > 0) options.focal_guess_factor = args.focal_factor;
+  if (args.verify_error > 0) options.verify.max_error_px = args.verify_error;
   if (args.final_tolerance > 0)
     options.sfm.final_function_tolerance = args.final_tolerance;
   if (args.scale_weight >= 0)
@@ -492,6 +498,10 @@ int main(int argc, char** argv) {
       args.truth = false;
     else if (a == "--guess-focal")
       args.guess_focal = true;
+    else if (a == "--focal-factor")
+      args.focal_factor = std::stod(next());
+    else if (a == "--verify-error")
+      args.verify_error = std::stod(next());
     else {
       std::fprintf(stderr, "unknown argument %s (see the header)\n", a.c_str());
       return 2;

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "sfm/exif_focal.h"
+#include "sfm/feature_detection.h"
 #include "sfm/model_picture.h"
 #include "sfm/sequence_sfm.h"
 
@@ -29,7 +30,7 @@ struct SfmCommandOptions {
   std::string out;      // output folder
   std::string camera;   // COLMAP model folder whose first camera starts
   double focal_px = 0;  // starting focal length (0: EXIF, a guess or --camera)
-  std::string detector = "sift";
+  std::string detector = FeatureDetectorName(FeatureOptions().detector);
   std::string key_method = "klt";  // key image flow: klt | pcp
   bool text = false;               // text models instead of binary
   bool fix_intrinsics = false;

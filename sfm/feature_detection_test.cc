@@ -284,7 +284,9 @@ TEST(FeatureMatchingTest, ShuffledRansacKeepsTheInliersInTheirOrder) {
     EXPECT_EQ(pair.inliers.size(), 120u) << "seed " << seed;
     for (size_t k = 0; k < pair.inliers.size(); ++k) {
       EXPECT_NE(pair.inliers[k].first % 5, 0) << "seed " << seed;
-      if (k > 0) EXPECT_LT(pair.inliers[k - 1].first, pair.inliers[k].first);
+      if (k > 0) {
+        EXPECT_LT(pair.inliers[k - 1].first, pair.inliers[k].first);
+      }
     }
   }
 }

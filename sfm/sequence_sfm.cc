@@ -5,6 +5,7 @@
 #include <exception>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <set>
 
 #include <opencv2/calib3d.hpp>
@@ -33,6 +34,30 @@ size_t PixelHash(const cv::Mat& image) {
             (hash >> 2);
   }
   return hash;
+}
+
+// Features of gray[k] for each k of `which`. VLFeat's SIFT runs on one
+// thread (OpenCV's detectors use all), so its images are detected in
+// parallel; the first error, in image order, is rethrown.
+std::vector<ImageFeatures> DetectEach(const std::vector<cv::Mat>& gray,
+                                      const std::vector<int>& which,
+                                      const FeatureOptions& options) {
+  std::vector<ImageFeatures> features(which.size());
+  Progress progress("sfm features", static_cast<long>(which.size()));
+  const bool parallel = options.detector == FeatureDetector::kVlfeatSift;
+  std::vector<std::exception_ptr> errors(which.size());
+#pragma omp parallel for schedule(dynamic) if (parallel)
+  for (size_t i = 0; i < which.size(); ++i) {
+    try {
+      features[i] = DetectFeatures(gray[which[i]], options);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+    progress.Advance();
+  }
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
+  return features;
 }
 
 // Rotation from a's camera frame to b's of a verified pair, from its
@@ -139,11 +164,9 @@ SequenceSfmSummary RunSequenceSfm(
     KeyImageSelection selection;
     if (options.key_images.method ==
         KeyImageMethod::kPrincipalComponentPoints) {
-      Progress progress("sfm features", static_cast<long>(gray.size()));
-      for (const cv::Mat& g : gray) {
-        frame_features.push_back(DetectFeatures(g, options.features));
-        progress.Advance();
-      }
+      std::vector<int> every(gray.size());
+      std::iota(every.begin(), every.end(), 0);
+      frame_features = DetectEach(gray, every, options.features);
       summary.feature_seconds = Seconds(clock);
       clock = std::chrono::steady_clock::now();
       selection = SelectKeyImagesByPcp(frame_features,
@@ -181,29 +204,14 @@ SequenceSfmSummary RunSequenceSfm(
 
   // Features of the key images.
   auto clock = std::chrono::steady_clock::now();
-  std::vector<ImageFeatures> features(keys.size());
+  std::vector<ImageFeatures> features;
   std::vector<SfmView> views(keys.size());
   {
-    Progress progress("sfm features", static_cast<long>(keys.size()));
-    // VLFeat's SIFT runs on one thread (OpenCV's detectors use all), so its
-    // images are detected in parallel.
-    const bool parallel =
-        frame_features.empty() &&
-        options.features.detector == FeatureDetector::kVlfeatSift;
-    std::vector<std::exception_ptr> errors(keys.size());
-#pragma omp parallel for schedule(dynamic) if (parallel)
-    for (size_t i = 0; i < keys.size(); ++i) {
-      try {
-        features[i] = frame_features.empty()
-                          ? DetectFeatures(gray[keys[i]], options.features)
-                          : std::move(frame_features[keys[i]]);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-      progress.Advance();
+    if (frame_features.empty()) {
+      features = DetectEach(gray, keys, options.features);
+    } else {
+      for (const int k : keys) features.push_back(std::move(frame_features[k]));
     }
-    for (const std::exception_ptr& error : errors)
-      if (error) std::rethrow_exception(error);
     for (size_t i = 0; i < keys.size(); ++i) {
       SfmView& view = views[i];
       view.name = names[keys[i]];
