@@ -21,6 +21,7 @@
 //              matches shuffled by this seed: reruns show the spread)
 //              [--focal-factor 1.2] (guessed focal / longer side)
 //              [--verify-error 2] (verification threshold, pixels)
+//              [--max-distance 0] (largest descriptor distance; 0: any)
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
@@ -98,6 +99,7 @@ struct Args {
   unsigned ransac_seed = 0;     // verify.ransac_seed (0: matches in order)
   double focal_factor = -1;     // focal_guess_factor (< 0: the default)
   double verify_error = -1;     // verify.max_error_px (< 0: the default)
+  double max_distance = -1;     // matching.max_distance (< 0: the default)
 };
 
 struct Row {
@@ -204,6 +206,7 @@ void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
   if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
   if (args.focal_factor > 0) options.focal_guess_factor = args.focal_factor;
   if (args.verify_error > 0) options.verify.max_error_px = args.verify_error;
+  if (args.max_distance >= 0) options.matching.max_distance = args.max_distance;
   if (args.final_tolerance > 0)
     options.sfm.final_function_tolerance = args.final_tolerance;
   if (args.scale_weight >= 0)
@@ -502,6 +505,8 @@ int main(int argc, char** argv) {
       args.focal_factor = std::stod(next());
     else if (a == "--verify-error")
       args.verify_error = std::stod(next());
+    else if (a == "--max-distance")
+      args.max_distance = std::stod(next());
     else {
       std::fprintf(stderr, "unknown argument %s (see the header)\n", a.c_str());
       return 2;

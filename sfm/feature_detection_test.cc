@@ -261,6 +261,23 @@ TEST(FeatureMatchingTest, RatioTestDropsAmbiguousMatches) {
   EXPECT_EQ(matches[0], std::make_pair(1, 2));
 }
 
+TEST(FeatureMatchingTest, MaxDistanceDropsFarMatches) {
+  // a's row 0 is 0.2 from b's row 0, a's row 1 is 0.8 from b's row 1; both
+  // pass the ratio test, only the near one a 0.5 distance limit.
+  const float c = std::cos(0.2f), s = std::sin(0.2f);  // |(1,0)-(c,s)| ~ 0.2
+  const float c8 = std::cos(0.8270f), s8 = std::sin(0.8270f);  // ~ 0.8
+  cv::Mat a = (cv::Mat_<float>(2, 2) << 1, 0, 0, 1);
+  cv::Mat b = (cv::Mat_<float>(2, 2) << c, s, -s8, c8);
+  EXPECT_EQ(MatchDescriptors(a, b, {}).size(), 2u);
+  MatchOptions options;
+  options.max_distance = 0.5;
+  const auto matches = MatchDescriptors(a, b, options);
+  ASSERT_EQ(matches.size(), 1u);
+  EXPECT_EQ(matches[0], std::make_pair(0, 0));
+  options.max_distance = -1;
+  EXPECT_THROW(MatchDescriptors(a, b, options), OptionError);
+}
+
 TEST(FeatureMatchingTest, ShuffledRansacKeepsTheInliersInTheirOrder) {
   // 150 points seen from two cameras 1 unit apart; every fifth point is
   // moved 20 px off its epipolar line in b. Any seed must find the same

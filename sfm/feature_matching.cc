@@ -28,7 +28,8 @@ struct NearestBothWays {
 };
 
 NearestBothWays FindNearestBothWays(const cv::Mat& a, const cv::Mat& b,
-                                    double ratio, bool with_backward) {
+                                    double ratio, double max_distance,
+                                    bool with_backward) {
   NearestBothWays result;
   result.forward.assign(a.rows, -1);
   if (with_backward) result.backward.assign(b.rows, -1);
@@ -39,6 +40,9 @@ NearestBothWays FindNearestBothWays(const cv::Mat& a, const cv::Mat& b,
   const Eigen::VectorXf norms_a = ma.rowwise().squaredNorm();
   const Eigen::VectorXf norms_b = mb.rowwise().squaredNorm();
   const float ratio2 = static_cast<float>(ratio * ratio);
+  const float max_distance2 =
+      max_distance > 0 ? static_cast<float>(max_distance * max_distance)
+                       : HUGE_VALF;
   std::vector<float> best_back(b.rows, HUGE_VALF);
   constexpr int kBlock = 1024;
   Eigen::MatrixXf dots;  // b.rows x block: column i holds a-row i's dots
@@ -67,7 +71,8 @@ NearestBothWays FindNearestBothWays(const cv::Mat& a, const cv::Mat& b,
           result.backward[j] = i;
         }
       }
-      if (b.rows >= 2 && d1 < ratio2 * d2) result.forward[i] = j1;
+      if (b.rows >= 2 && d1 < ratio2 * d2 && d1 <= max_distance2)
+        result.forward[i] = j1;
     }
   }
   return result;
@@ -122,6 +127,10 @@ bool MatchOptions::Check(std::string* error) const {
     *error = StrCat("match ratio ", ratio, " must be in (0, 1]");
     return false;
   }
+  if (!(max_distance >= 0) || !std::isfinite(max_distance)) {
+    *error = StrCat("match distance ", max_distance, " must be >= 0");
+    return false;
+  }
   return true;
 }
 
@@ -151,8 +160,8 @@ std::vector<std::pair<int, int>> MatchDescriptors(const cv::Mat& a,
           "descriptors to match differ in width (", a.cols, " vs ", b.cols,
           ") or are not float");
   // The mutual check only needs b's nearest neighbour, not its ratio.
-  const NearestBothWays nearest =
-      FindNearestBothWays(a, b, options.ratio, options.mutual);
+  const NearestBothWays nearest = FindNearestBothWays(
+      a, b, options.ratio, options.max_distance, options.mutual);
   return CollectMatches(nearest.forward,
                         options.mutual ? &nearest.backward : nullptr);
 }
