@@ -7,7 +7,7 @@
 // machine's core count.
 //
 //   usfm_bench [--dataset DIR] [--par FILE] [--runs 1] [--no-colmap]
-//              [--guess-focal] [--partners 6] [--work DIR]
+//              [--guess-focal] [--partners 12] [--work DIR]
 //              [--no-pair-loops] [--loop-deg 5] [--klt | --blocks]
 //              [--window 10] [--quadratic | --no-quadratic] [--max-features
 //              8000] [--root-sift] [--detector sift|vlfeat-sift|...]
@@ -46,6 +46,7 @@
 #include "bench/sequence_dataset.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
+#include "sfm/pair_selection.h"
 #include "sfm/sequence_sfm.h"
 #include "synth/pose_metrics.h"
 
@@ -66,7 +67,7 @@ struct Args {
   std::string par;  // default: the dataset's *_par.txt
   std::string work = "/tmp/usfm_bench";
   int runs = 1;
-  int partners = 6;
+  int partners = PairSelectionOptions().preselect_partners;
   bool pair_loops = true;
   double loop_deg = 0;  // 0: the default
   bool colmap = true, truth = true, guess_focal = false;
