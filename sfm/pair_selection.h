@@ -42,12 +42,12 @@ struct PairSelectionOptions {
   // rotation error (usfm_bench --guess-focal, 0 -> 6 partners, degrees):
   // orbits seqA 0.0093 -> 0.0051, seqB 0.0087 -> 0.0109, seqC 0.0107 ->
   // 0.0086; the two-strip over-flight ovfA 0.0590 -> 0.0269. 12 rather
-  // than 6: more pairs across an over-flight's strips hold down the bowl
-  // that a self-calibrated radial distortion lets parallel strips bend
-  // into (with it held at its true 0, ovfS7 gives 0.0094). 6 -> 12:
-  // over-flights ovfS7 0.0268 -> 0.0184, ovfB 0.0173 -> 0.0147, ovfS5
-  // 0.0124 -> 0.0115, ovfA 0.0094 -> 0.0111; orbits seqB 0.0095 -> 0.0092,
-  // seqC 0.0082 -> 0.0074, seqA 0.0046 -> 0.0047.
+  // than 6: the extra pairs (across an over-flight's strips, among others)
+  // hold down the bowl that a self-calibrated radial distortion lets
+  // parallel strips bend into (with it held at its true 0, ovfS7 gives
+  // 0.0094). 6 -> 12: over-flights ovfS7 0.0268 -> 0.0184, ovfB 0.0173 ->
+  // 0.0147, ovfS5 0.0124 -> 0.0115, ovfA 0.0094 -> 0.0111; orbits seqB
+  // 0.0095 -> 0.0092, seqC 0.0082 -> 0.0074, seqA 0.0046 -> 0.0047.
   int preselect_partners = 12;
   // Features per image the preselection matches.
   int preselect_features = 256;
