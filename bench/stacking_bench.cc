@@ -8,6 +8,7 @@
 //
 //   stacking_bench [--folder DIR] [--render DIR] [--views 1x3] [--width 640]
 //                  [--height 480] [--slices 0] [--step MM] [--runs 3]
+//                  [--supersampling 8] [--seed 1]
 //                  [--align rail|rail-ecc|ecc] [--no-enfuse]
 //                  [--no-speed] [--speed-only] [--dump DIR]
 //                  [--gain none|global|smooth] [--median N]
@@ -73,6 +74,12 @@ struct Args {
   std::string views = "1x3";
   int width = 640, height = 480, slices = 0, runs = 3;  // synth defaults
   double step_mm = 0;  // rail step; 0: synth's default (1 mm)
+  // Edge samples per pixel side of the rendered scene. 8, not synth's 3:
+  // with 3 x 3 samples the true image's outline pixels are off by 4.5
+  // grey levels RMS (their coverage is estimated from 9 samples), which
+  // alone held the score at the outline ~1.7 dB below what the stack shows.
+  int supersampling = 8;
+  uint32_t seed = 1;  // the rendered specimen's (synth's default)
   bool enfuse = true, speed = true, quality = true;
   // Alignment: "rail" (the rail geometry of acquisition.json / rig.yaml),
   // "rail-ecc" (refined by chained ECC) or "ecc" (ECC from identity).
@@ -115,6 +122,10 @@ Args ParseArgs(int argc, char** argv) {
       a.slices = std::stoi(next());
     else if (k == "--step")
       a.step_mm = std::stod(next());
+    else if (k == "--seed")
+      a.seed = static_cast<uint32_t>(std::stoul(next()));
+    else if (k == "--supersampling")
+      a.supersampling = std::stoi(next());
     else if (k == "--runs")
       a.runs = std::stoi(next());
     else if (k == "--align") {
@@ -226,10 +237,12 @@ struct Row {
 };
 
 void PrintRow(const Row& r) {
-  std::printf("%-26s %9.2f %8.4f %9.2f %8.4f %9.2f %8.2f\n", r.method.c_str(),
-              Median(r.psnr_in), Median(r.ssim_in), Median(r.psnr_all),
-              Median(r.ssim_all), Median(r.seconds),
-              r.input_mp / std::max(1e-9, Median(r.seconds)));
+  if (r.psnr_in.empty()) return;
+  std::printf(
+      "%-26s %9.2f %8.2f %8.4f %9.2f %8.4f %9.2f %8.2f\n", r.method.c_str(),
+      Median(r.psnr_in), *std::min_element(r.psnr_in.begin(), r.psnr_in.end()),
+      Median(r.ssim_in), Median(r.psnr_all), Median(r.ssim_all),
+      Median(r.seconds), r.input_mp / std::max(1e-9, Median(r.seconds)));
 }
 
 void Score(const cv::Mat& image, const cv::Mat& truth, const cv::Mat& mask,
@@ -481,13 +494,15 @@ void QualityTable(const fs::path& folder, const Args& args) {
       Score(r.fusion.image, truth, mask, &reuse);
     }
   }
-  std::printf("\n%-26s %9s %8s %9s %8s %9s %8s\n", "stacking", "PSNR_in",
-              "SSIM_in", "PSNR_all", "SSIM_all", "s/view", "MP/s");
+  std::printf("\n%-26s %9s %8s %8s %9s %8s %9s %8s\n", "stacking", "PSNR_in",
+              "(worst)", "SSIM_in", "PSNR_all", "SSIM_all", "s/view", "MP/s");
   PrintRow(ours);
   if (!reuse.seconds.empty()) PrintRow(reuse);
   if (!enfuse.seconds.empty()) PrintRow(enfuse);
   if (!oracle.seconds.empty()) PrintRow(oracle);
-  std::printf("targets: PSNR_in >= 38 dB and >= enfuse + 1 dB\n");
+  std::printf(
+      "medians over the views; targets: PSNR_in >= 38 dB and >= enfuse + 1 "
+      "dB\n");
   std::printf(
       "\n%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n"
       "%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n",
@@ -731,9 +746,12 @@ int main(int argc, char** argv) {
         o.rig.slices = args.slices;
         o.force = true;
         if (args.step_mm > 0) o.rig.rail_step_mm = args.step_mm;
-        std::printf("rendering %s (%s views, %dx%d, %d slices)\n",
-                    folder.c_str(), args.views.c_str(), args.width, args.height,
-                    args.slices);
+        o.render.supersampling = args.supersampling;
+        o.seed = args.seed;
+        std::printf(
+            "rendering %s (%s views, %dx%d, %d slices, %dx%d edge samples)\n",
+            folder.c_str(), args.views.c_str(), args.width, args.height,
+            args.slices, args.supersampling, args.supersampling);
         WriteSyntheticSpecimen(o, folder);
       }
       QualityTable(folder, args);

@@ -19,6 +19,7 @@ struct SynthCommandOptions {
   int height = SynthRigOptions{}.height;
   int slices = SynthRigOptions{}.slices;  // focus slices per view; 0: auto
   double rail_step_mm = SynthRigOptions{}.rail_step_mm;  // between slices
+  int supersampling = RenderOptions{}.supersampling;     // edge anti-aliasing
   double perturb = 0.0;            // scale of the true rig's deviation
   uint32_t seed = 1;               // specimen, perturbation and noise
   std::string texture = "normal";  // normal | weak
@@ -58,6 +59,7 @@ void RunSequenceCommand(const SynthCommandOptions& c) {
   options.path.width = c.width;
   options.path.height = c.height;
   options.seed = c.seed;
+  options.render.supersampling = c.supersampling;
   options.contact_sheet = c.contact_sheet;
   options.force = c.force;
   std::string error;
@@ -76,6 +78,7 @@ void RunSynthCommand(const SynthCommandOptions& c) {
   options.rig.rail_step_mm = c.rail_step_mm;
   options.perturb = c.perturb;
   options.seed = c.seed;
+  options.render.supersampling = c.supersampling;
   Require<OptionError>(c.texture == "normal" || c.texture == "weak",
                        "--texture ", c.texture, ": use normal or weak");
   options.specimen.texture =
@@ -120,6 +123,12 @@ void AddSynthCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--rail-step", options->rail_step_mm,
                   "Camera step along the rail between slices, mm")
+      ->capture_default_str();
+  cmd->add_option("--supersampling", options->supersampling,
+                  "Samples per pixel side on silhouette, part-boundary and "
+                  "wing pixels (n x n, jittered; 1 to 8). 8 halves the error "
+                  "of the outline pixels' coverage against 3 (slower): use it "
+                  "where a score is photometric at the outline (stacking)")
       ->capture_default_str();
   cmd->add_option("--perturb", options->perturb,
                   "Scale of the true rig's deviation from the nominal rig.yaml "

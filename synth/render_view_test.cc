@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "core/rig_model.h"
@@ -229,6 +230,46 @@ TEST(RenderViewTest, AntiAliasingSoftensSilhouettes) {
   cv::transform(diff, gray, cv::Matx13f(1, 1, 1));
   EXPECT_GT(cv::countNonZero(gray > 1e-4), 100);
   EXPECT_LT(cv::countNonZero(gray > 1e-4), cv::countNonZero(smooth.mask));
+}
+
+// Outline coverage against a reference rendered at 4x the resolution with
+// 8 x 8 samples and area-averaged down (1024 samples per pixel): 8 x 8
+// samples estimate it markedly better than the default 3 x 3 (the error
+// the stacking bench's true images had at every outline pixel).
+TEST(RenderViewTest, MoreSamplesGiveTheOutlineCoverageMoreExactly) {
+  const Scene& scene = SharedScene();
+  RenderOptions fine;
+  fine.supersampling = 8;
+  const SpecimenRenderer fine_renderer(scene.specimen, fine);
+  const RigModel small_rig(SmallRig(160, 120, 0.0));
+  const RigModel large_rig(SmallRig(640, 480, 0.0));
+  const Rigid3 pose = small_rig.CamFromWorld(small_rig.views()[25]);
+  ASSERT_LT((large_rig.CamFromWorld(large_rig.views()[25]).translation -
+             pose.translation)
+                .norm(),
+            1e-9);
+  cv::Mat reference;
+  cv::resize(fine_renderer.Render(large_rig.MakeCamera(), pose).coverage,
+             reference, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
+  const Camera camera = small_rig.MakeCamera();
+  auto rms_error = [&](const cv::Mat& coverage) {
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < reference.rows; ++y) {
+      for (int x = 0; x < reference.cols; ++x) {
+        const float r = reference.at<float>(y, x);
+        if (r < 0.05f || r > 0.95f) continue;  // not an outline pixel
+        const double e = coverage.at<float>(y, x) - r;
+        sum += e * e;
+        ++count;
+      }
+    }
+    EXPECT_GT(count, 100);
+    return std::sqrt(sum / std::max(count, 1));
+  };
+  const double error3 = rms_error(scene.renderer.Render(camera, pose).coverage);
+  const double error8 = rms_error(fine_renderer.Render(camera, pose).coverage);
+  EXPECT_LT(error8, 0.6 * error3) << "3x3: " << error3 << ", 8x8: " << error8;
 }
 
 TEST(RenderViewTest, EmptyViewIsAllBackground) {

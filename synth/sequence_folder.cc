@@ -38,7 +38,9 @@ nlohmann::json SettingsJson(const SynthSequenceOptions& o, const Camera& camera,
   const SequenceSceneOptions& s = o.scene;
   const CameraPathOptions& p = o.path;
   return {
-      {"kind", "hand-held sequence"},
+      // The camera path (orbit or over-flight) is "path"."kind" below.
+      {"kind", "image sequence"},
+      {"supersampling", o.render.supersampling},
       {"seed", o.seed},
       {"images", p.images},
       {"width", camera.width},
