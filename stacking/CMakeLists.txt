@@ -17,7 +17,7 @@ target_link_libraries(ento3d_stacking
   PUBLIC ento3d_core opencv_imgproc opencv_video
   PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 
-foreach(name slice_alignment focus_fusion specimen_mask)
+foreach(name slice_alignment focus_measure focus_fusion specimen_mask)
   ento3d_add_test(stacking ${name} SOURCES ${name}_test.cc LIBS ento3d_stacking)
 endforeach()
 ento3d_add_test(stacking stack_folder SOURCES stack_folder_test.cc

@@ -24,8 +24,11 @@ namespace ento3d {
 struct FusionOptions {
   // Less pre-smoothing than the measure's own default (0.8, which the
   // alignment's texture masks keep): tells apart slices one rail step apart,
-  // whose blur differs by about a pixel.
-  FocusMeasureOptions focus = {/*presmooth_sigma=*/0.5, /*window_sigma=*/2.0};
+  // whose blur differs by about a pixel. The local window keeps a far leg
+  // beside a nearer body from taking the body's slice (stacking_bench, 12
+  // views of 3 synthetic scenes: mean PSNR in the mask +0.2 dB).
+  FocusMeasureOptions focus = {/*presmooth_sigma=*/0.5, /*window_sigma=*/2.0,
+                               /*local_sigma=*/0.7};
   // Side of the median filter applied to the best-slice index (odd; 1 off).
   int median_size = 3;
   // Refine the sharpest slice to a fraction of a rail step: the peak of a

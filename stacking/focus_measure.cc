@@ -19,13 +19,19 @@ bool FocusMeasureOptions::Check(std::string* error) const {
                     ": use more than 0 and at most 20 pixels");
     return false;
   }
+  if (!(local_sigma == 0 ||
+        (local_sigma >= 0.3 && local_sigma <= window_sigma))) {
+    *error = StrCat("focus.local_sigma = ", local_sigma,
+                    ": use 0 (off) or 0.3 pixels up to window_sigma");
+    return false;
+  }
   return true;
 }
 
 void FocusMeasureInto(const cv::Mat& gray, const FocusMeasureOptions& options,
                       cv::Mat* energy) {
   Require(gray.type() == CV_32F, "FocusMeasure: needs a CV_32F image");
-  thread_local cv::Mat smooth, laplacian;
+  thread_local cv::Mat smooth, laplacian, local;
   const cv::Mat* source = &gray;
   if (options.presmooth_sigma > 0) {
     cv::GaussianBlur(gray, smooth, cv::Size(), options.presmooth_sigma,
@@ -36,6 +42,12 @@ void FocusMeasureInto(const cv::Mat& gray, const FocusMeasureOptions& options,
   cv::multiply(laplacian, laplacian, laplacian);
   cv::GaussianBlur(laplacian, *energy, cv::Size(), options.window_sigma,
                    options.window_sigma, cv::BORDER_REFLECT);
+  if (options.local_sigma > 0) {
+    cv::GaussianBlur(laplacian, local, cv::Size(), options.local_sigma,
+                     options.local_sigma, cv::BORDER_REFLECT);
+    cv::multiply(local, *energy, *energy);
+    cv::sqrt(*energy, *energy);
+  }
 }
 
 cv::Mat FocusMeasure(const cv::Mat& gray, const FocusMeasureOptions& options) {

@@ -16,6 +16,12 @@ struct FocusMeasureOptions {
   // Gaussian window over which the squared Laplacian is summed, in pixels.
   // Larger is steadier on weak texture; smaller keeps thin legs apart.
   double window_sigma = 2.0;
+  // When > 0: the measure is the geometric mean of the windowed energy and
+  // the energy over this narrower window, so that a sharp edge of another
+  // part a few pixels away (a nearer body beside a far leg) no longer
+  // outweighs the pixel's own detail, while the wide window still steadies
+  // weak texture. 0: the wide window alone.
+  double local_sigma = 0.0;
 
   bool Check(std::string* error) const;
 };

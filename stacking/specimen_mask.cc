@@ -47,7 +47,9 @@ cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
 // are small or tinted. The tint is measured away from the hole's outline:
 // next to a leg the background is darkened by the leg's own blur (lens,
 // sensor low-pass), which would make every narrow gap between two legs look
-// like a membrane. Returns how many were filled.
+// like a membrane; a hole too narrow for that is measured along its middle
+// (a wing seen flat has cells two or three pixels wide). Returns how many
+// were filled.
 int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
               cv::Mat* mask) {
   cv::Mat labels, stats, centroids, inset;
@@ -55,6 +57,17 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
   const int n = cv::connectedComponentsWithStats(background, labels, stats,
                                                  centroids, 4, CV_32S);
   cv::distanceTransform(background, inset, cv::DIST_L2, 3);
+  // A hole no wider than twice the inset (a narrow wing cell between two
+  // veins) is measured along its middle: its pixels farthest from the mask.
+  std::vector<float> depth(n, 0.0f);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const float* d = inset.ptr<float>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      depth[l[x]] = std::max(depth[l[x]], d[x]);
+    }
+  }
+  const float inset_px = static_cast<float>(options.hole_inset_px);
   std::vector<double> sum(n, 0.0), count(n, 0.0);
   std::vector<uchar> touches(n, 0);
   for (int y = 0; y < labels.rows; ++y) {
@@ -62,7 +75,8 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
     const float* e = evidence.ptr<float>(y);
     const float* d = inset.ptr<float>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      if (d[x] > options.hole_inset_px) {
+      if (d[x] >= std::min(inset_px, depth[l[x]]) &&
+          (d[x] > inset_px || depth[l[x]] <= inset_px)) {
         sum[l[x]] += e[x];
         count[l[x]] += 1;
       }

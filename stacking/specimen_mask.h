@@ -51,14 +51,16 @@ struct MaskOptions {
   double clean_background_distance = 8.0;
   // An outline pixel stays when its evidence is at least outline_keep_ratio
   // of the strongest within outline_trim_radius (pixels; 1: neighbours
-  // only): when the specimen covers most of it.
+  // only): when the specimen covers most of it. A little over half: a fused
+  // stack's outline is a little softer than a single sharp image's.
   int outline_trim_radius = 1;
-  double outline_keep_ratio = 0.5;
+  double outline_keep_ratio = 0.55;
   // Trimming repeats, peeling one layer of mixed pixels each time, until
-  // none is left or this many passes (0: no trimming). A pixel at least
-  // half as strong as every mask pixel around it is never peeled, so thin
-  // legs stay.
-  int outline_trim_passes = 3;
+  // none is left or this many passes (0: no trimming): the blur of parts
+  // at other depths can leave several layers beside a leg. A pixel at
+  // least outline_keep_ratio as strong as every mask pixel around it is
+  // never peeled, so thin legs stay.
+  int outline_trim_passes = 8;
   // Holes in the mask are filled when their mean evidence reaches this (a
   // tinted translucent membrane) or they are smaller than max_hole_px.
   double hole_fill_distance = 1.6;

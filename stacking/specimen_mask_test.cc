@@ -104,6 +104,36 @@ TEST(SpecimenMask, KeepsThinLegsAntennaeAndTranslucentWings) {
   EXPECT_GT(Recall(r.mask, s.wing), 0.9);
 }
 
+// A wing seen flat: veins every 3 pixels leave cells two pixels wide,
+// too narrow to measure their tint away from their outline. Beside it, a
+// slit of clear background as narrow, closed by dark bars, stays open.
+TEST(SpecimenMask, NarrowWingCellsAreFilledAndANarrowClearSlitIsNot) {
+  cv::Mat f = Background();
+  cv::Mat wing(kSize, CV_8U, cv::Scalar(0));
+  const cv::Rect wing_box(30, 40, 80, 31);
+  wing(wing_box).setTo(255);
+  cv::Mat tinted = f.mul(cv::Scalar(0.88, 0.92, 0.95));
+  tinted.copyTo(f, wing);
+  cv::rectangle(f, wing_box, cv::Scalar(60, 60, 70), 1, cv::LINE_8);
+  for (int y = wing_box.y + 3; y < wing_box.br().y - 1; y += 3) {
+    cv::line(f, cv::Point(wing_box.x, y), cv::Point(wing_box.br().x - 1, y),
+             cv::Scalar(60, 60, 70), 1, cv::LINE_8);
+  }
+  // The slit: two 4-pixel bars 2 pixels apart, closed at both ends.
+  const cv::Rect slit(150, 60, 60, 2);
+  cv::Mat bars(kSize, CV_8U, cv::Scalar(0));
+  cv::rectangle(bars, cv::Rect(146, 56, 68, 10), 255, cv::FILLED);
+  bars(slit).setTo(0);
+  f.setTo(cv::Scalar(50, 60, 70), bars);
+  const MaskResult r =
+      ComputeSpecimenMask(Finish(f), cv::Mat(), cv::Mat(), MaskOptions());
+  EXPECT_GT(Recall(r.mask, wing), 0.95);
+  cv::Mat slit_mask(kSize, CV_8U, cv::Scalar(0));
+  slit_mask(slit).setTo(255);
+  EXPECT_LT(Recall(r.mask, slit_mask), 0.05);
+  EXPECT_GT(Recall(r.mask, bars), 0.95);
+}
+
 TEST(SpecimenMask, OutlineFollowsPixelCentresNotMixedPixels) {
   // A dark disc and a 3-pixel bar, rendered at 8x and averaged down, then
   // softened like a sensor's low-pass: two rings of mixed pixels around
