@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -233,16 +234,25 @@ cv::Mat RunEnfuse(const std::vector<fs::path>& files, const fs::path& work,
 struct Row {
   std::string method;
   std::vector<double> psnr_in, ssim_in, psnr_all, ssim_all, seconds;
+  // Inside the true masks, summed over the views: the pooled PSNR weighs a
+  // view by its specimen pixels, where the median hides a bad view.
+  double squared_error_in = 0, pixels_in = 0;
   double input_mp = 0;
 };
 
+double PooledPsnrIn(const Row& r) {
+  return 10 * std::log10(255.0 * 255.0 * r.pixels_in /
+                         std::max(1e-12, r.squared_error_in));
+}
+
 void PrintRow(const Row& r) {
   if (r.psnr_in.empty()) return;
-  std::printf(
-      "%-26s %9.2f %8.2f %8.4f %9.2f %8.4f %9.2f %8.2f\n", r.method.c_str(),
-      Median(r.psnr_in), *std::min_element(r.psnr_in.begin(), r.psnr_in.end()),
-      Median(r.ssim_in), Median(r.psnr_all), Median(r.ssim_all),
-      Median(r.seconds), r.input_mp / std::max(1e-9, Median(r.seconds)));
+  std::printf("%-26s %9.2f %8.2f %8.2f %8.4f %9.2f %8.4f %9.2f %8.2f\n",
+              r.method.c_str(), Median(r.psnr_in),
+              *std::min_element(r.psnr_in.begin(), r.psnr_in.end()),
+              PooledPsnrIn(r), Median(r.ssim_in), Median(r.psnr_all),
+              Median(r.ssim_all), Median(r.seconds),
+              r.input_mp / std::max(1e-9, Median(r.seconds)));
 }
 
 void Score(const cv::Mat& image, const cv::Mat& truth, const cv::Mat& mask,
@@ -251,6 +261,8 @@ void Score(const cv::Mat& image, const cv::Mat& truth, const cv::Mat& mask,
   const ImageScores in = CompareImages(image, truth, mask, o);
   const ImageScores all = CompareImages(image, truth, cv::Mat(), o);
   row->psnr_in.push_back(in.psnr_db);
+  row->squared_error_in += in.mse * in.pixels;
+  row->pixels_in += in.pixels;
   row->ssim_in.push_back(in.ssim);
   row->psnr_all.push_back(all.psnr_db);
   row->ssim_all.push_back(all.ssim);
@@ -494,15 +506,16 @@ void QualityTable(const fs::path& folder, const Args& args) {
       Score(r.fusion.image, truth, mask, &reuse);
     }
   }
-  std::printf("\n%-26s %9s %8s %8s %9s %8s %9s %8s\n", "stacking", "PSNR_in",
-              "(worst)", "SSIM_in", "PSNR_all", "SSIM_all", "s/view", "MP/s");
+  std::printf("\n%-26s %9s %8s %8s %8s %9s %8s %9s %8s\n", "stacking",
+              "PSNR_in", "(worst)", "(pooled)", "SSIM_in", "PSNR_all",
+              "SSIM_all", "s/view", "MP/s");
   PrintRow(ours);
   if (!reuse.seconds.empty()) PrintRow(reuse);
   if (!enfuse.seconds.empty()) PrintRow(enfuse);
   if (!oracle.seconds.empty()) PrintRow(oracle);
   std::printf(
-      "medians over the views; targets: PSNR_in >= 38 dB and >= enfuse + 1 "
-      "dB\n");
+      "medians over the views, but (pooled): over all their mask pixels; "
+      "targets: PSNR_in >= 38 dB and >= enfuse + 1 dB\n");
   std::printf(
       "\n%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n"
       "%-26s %6s %8s %8s %9s %7s %7s %8s %8s\n",
