@@ -75,8 +75,10 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
     const float* e = evidence.ptr<float>(y);
     const float* d = inset.ptr<float>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      if (d[x] >= std::min(inset_px, depth[l[x]]) &&
-          (d[x] > inset_px || depth[l[x]] <= inset_px)) {
+      const float hole_depth = depth[l[x]];
+      const bool measured =
+          hole_depth > inset_px ? d[x] > inset_px : d[x] >= hole_depth;
+      if (measured) {
         sum[l[x]] += e[x];
         count[l[x]] += 1;
       }
