@@ -10,10 +10,13 @@
 //
 //   mesh_quality_bench FOLDER [--points 2000000] [--runs 1] [--threads 2]
 //       [--methods poisson,advancing-front,...] [--tau-px 2] [--voxel-px 1]
-//       [--smooth-k 128] [--outlier-local 2] [--af-stop-after 30]
-//       [--close-fraction 0]
+//       [--smooth-k 128] [--smooth-robust 2] [--mesh-smooth 20]
+//       [--outlier-local 2] [--af-stop-after 30]
+//       [--close-fraction 0.3]
 //       [--inputs true-depth,densify]
 //       [--noise-px 0] [--out DIR]
+//   mesh_quality_bench FOLDER --score MESH.ply[,MESH.ply...] [--out DIR]
+//       (meshes made elsewhere scored as they are; no timing)
 //   mesh_quality_bench --picture MESH.ply... OUT.png   (pictures only)
 //
 // FOLDER is written by `ento3d synth --out FOLDER` (the default specimen:
@@ -55,6 +58,8 @@ struct Args {
   double tau_px = 2.0;
   double voxel_px = 1.0;
   int smooth_k = CloudCleanupOptions().smooth_k;
+  int smooth_robust = CloudCleanupOptions().smooth_robust_rounds;
+  int mesh_smooth = MeshSmoothingOptions().iterations;
   int af_stop_after = SurfaceOptions().af_stop_after_small_components;
   double outlier_local = CloudCleanupOptions().statistical_local_ratio;
   // MeshRepairOptions::close_max_hole_fraction (0: leave the mesh open).
@@ -62,6 +67,7 @@ struct Args {
   std::vector<std::string> inputs = {"true-depth", "densify"};
   double noise_px = 0.0;
   fs::path out;
+  std::vector<std::string> score;  // meshes to score as they are
 };
 
 std::vector<std::string> Split(const std::string& text) {
@@ -102,8 +108,14 @@ Args ParseArgs(int argc, char** argv) {
       args.close_fraction = std::stod(value());
     else if (key == "--smooth-k")
       args.smooth_k = std::stoi(value());
+    else if (key == "--smooth-robust")
+      args.smooth_robust = std::stoi(value());
+    else if (key == "--mesh-smooth")
+      args.mesh_smooth = std::stoi(value());
     else if (key == "--noise-px")
       args.noise_px = std::stod(value());
+    else if (key == "--score")
+      args.score = Split(value());
     else if (key == "--out")
       args.out = value();
     else if (args.folder.empty() && key.rfind("--", 0) != 0)
@@ -145,6 +157,8 @@ MeshPipelineOptions MethodOptions(const std::string& method, const Args& args,
   options.cleanup.voxel_size_mm = args.voxel_px * ground_px;
   options.cleanup.num_threads = args.threads;
   options.cleanup.smooth_k = args.smooth_k;
+  options.cleanup.smooth_robust_rounds = args.smooth_robust;
+  options.smoothing.iterations = args.mesh_smooth;
   options.surface.af_stop_after_small_components = args.af_stop_after;
   options.cleanup.statistical_local_ratio = args.outlier_local;
   options.repair.close_max_hole_fraction = args.close_fraction;
@@ -268,6 +282,15 @@ void PrintTable(const std::string& input, const std::vector<Result>& results,
     for (const Result& r : results)
       std::printf(" %17.1f", 100 * r.scores.parts[label].inside_out);
     std::printf("  %s\n", label == 4 ? "50 when two-sided" : "0");
+    std::printf("%-30s", (name + " offset px").c_str());
+    for (const Result& r : results)
+      std::printf(" %17.3f", r.scores.parts[label].offset_mm / px);
+    std::printf("  %s\n", "0 (< 0: shrunk)");
+    std::printf("%-30s", (name + " offset volume %").c_str());
+    for (const Result& r : results)
+      std::printf(" %17.2f", 100 * r.scores.parts[label].offset_volume_mm3 /
+                                 truth.volume_mm3);
+    std::printf("  %s\n", "of true volume");
   }
   row("area error %", "within 2", [&](const Result& r) {
     return fmt("%+.2f", 100 * (r.scores.area_mm2 / truth.area_mm2 - 1));
@@ -383,6 +406,21 @@ int main(int argc, char** argv) {
       std::printf("  true %s area %.3f mm^2\n", PartName(label),
                   truth.part_area_mm2[label]);
 
+    if (!args.score.empty()) {
+      std::vector<Result> results;
+      for (const std::string& path : args.score) {
+        Result r;
+        r.method = fs::path(path).parent_path().filename().string();
+        r.mesh = ReadPlyMesh(path);
+        r.faces = r.mesh.faces.size();
+        r.scores =
+            ScoreMesh(r.mesh, truth, args.tau_px * truth.ground_pixel_mm);
+        results.push_back(std::move(r));
+      }
+      PrintTable("given meshes", results, truth, args);
+      WritePicture("given", results, truth, args.out);
+      return 0;
+    }
     auto wanted = [&](const std::string& name) {
       return std::find(args.inputs.begin(), args.inputs.end(), name) !=
              args.inputs.end();

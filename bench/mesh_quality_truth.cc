@@ -217,6 +217,7 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
 
   double sum = 0.0, max_completeness = 0.0;
   std::array<size_t, kNumParts> hit{}, total{}, inverted{};
+  std::array<double, kNumParts> offset_sum{}, offset_all{};
   for (size_t i = 0; i < to_mesh.size(); ++i) {
     sum += to_mesh[i];
     max_completeness = std::max<double>(max_completeness, to_mesh[i]);
@@ -243,9 +244,17 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
     ++total[label];
     const double cos =
         FaceNormal(mesh, mine.faces[i]).dot(FaceNormal(truth.mesh, nearest[i]));
+    const Eigen::Vector3f& corner0 =
+        truth.mesh.vertices[truth.mesh.faces[nearest[i]][0]];
+    offset_all[label] +=
+        (mine.points[i] - corner0).dot(FaceNormal(truth.mesh, nearest[i]));
     if (to_truth[i] <= tau_mm) {
       ++hit[label];
       if (cos < 0.0) ++inverted[label];
+      const Eigen::Vector3f& corner =
+          truth.mesh.vertices[truth.mesh.faces[nearest[i]][0]];
+      offset_sum[label] +=
+          (mine.points[i] - corner).dot(FaceNormal(truth.mesh, nearest[i]));
     }
     cos_sum += std::abs(cos);
   }
@@ -263,6 +272,8 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
     part.mesh_samples = total[label];
     part.precision = total[label] ? double(hit[label]) / total[label] : 0.0;
     part.inside_out = hit[label] ? double(inverted[label]) / hit[label] : 0.0;
+    part.offset_mm = hit[label] ? offset_sum[label] / hit[label] : 0.0;
+    part.offset_volume_mm3 = offset_all[label] / mine.samples_per_mm2;
     const double area = double(total[label]) / mine.samples_per_mm2;
     part.area_ratio = truth.part_area_mm2[label] > 0
                           ? area / truth.part_area_mm2[label]

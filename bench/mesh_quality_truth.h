@@ -68,6 +68,15 @@ struct PartScores {
   // against the nearest true face's (the part is inside out there). Wings
   // made two-sided count half their faces either way.
   double inside_out = 0.0;
+  // Mean signed distance of the mesh samples within tau from the nearest
+  // true face's plane, along its outward normal, mm (< 0: the part shrank;
+  // a bias that the unsigned chamfer hides and the volume shows). Wings,
+  // having two sides, average to about zero.
+  double offset_mm = 0.0;
+  // The same signed distances over all of the part's mesh samples, times
+  // the area each stands for, mm^3: about the volume the mesh adds (> 0)
+  // or lacks (< 0) there, sags of filled holes included.
+  double offset_volume_mm3 = 0.0;
   size_t truth_samples = 0;
   size_t mesh_samples = 0;
 };

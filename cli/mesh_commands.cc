@@ -163,6 +163,10 @@ void AddMeshCommand(CLI::App& app) {
                   "Jet smoothing: move each point onto the quadric through "
                   "this many neighbours before meshing (0: off)")
       ->capture_default_str();
+  cmd->add_option("--smooth-robust", o.cleanup.smooth_robust_rounds,
+                  "Jet smoothing: robust refits that ignore points off the "
+                  "surface (0: plain least squares)")
+      ->capture_default_str();
   cmd->add_flag("--recompute-normals", o.cleanup.recompute_normals,
                 "Estimate normals even when the cloud has them");
   cmd->add_flag("--no-clean", o.skip_cleanup,
@@ -193,8 +197,11 @@ void AddMeshCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--close", o.repair.close_max_hole_fraction,
                   "Close the surface: make wings (sheets seen from both "
-                  "sides) two-sided and fill holes whose border is at most "
-                  "this fraction of the bounding-box diagonal (0: leave open)")
+                  "sides) two-sided and fill holes at most this fraction of "
+                  "the bounding-box diagonal across (0: leave open)")
+      ->capture_default_str();
+  cmd->add_option("--mesh-smooth", o.smoothing.iterations,
+                  "Taubin smoothing of the repaired mesh: iterations (0: off)")
       ->capture_default_str();
   cmd->add_option("--target-faces", o.simplify.target_faces,
                   "Decimate the mesh to at most this many faces (0: keep)")

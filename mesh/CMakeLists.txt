@@ -25,6 +25,7 @@ add_library(ento3d_mesh
   mesh_pipeline.cc
   mesh_repair.cc
   mesh_simplify.cc
+  mesh_smoothing.cc
   normal_orientation.cc
   poisson_surface.cc
   surface.cc
@@ -37,8 +38,8 @@ target_link_libraries(ento3d_mesh
 target_include_directories(ento3d_mesh SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(ento3d_mesh PRIVATE ${PCL_DEFINITIONS})
 
-foreach(name cloud_cleanup surface mesh_repair export measure landmarks
-             pipeline)
+foreach(name cloud_cleanup surface mesh_repair mesh_smoothing export measure
+             landmarks pipeline)
   ento3d_add_test(mesh ${name} SOURCES ${name}_test.cc
                   LIBS ento3d_mesh nlohmann_json::nlohmann_json)
 endforeach()

@@ -214,6 +214,12 @@ bool CloudCleanupOptions::Check(std::string* error) const {
   if (smooth_k != 0 && smooth_k < 6)
     return fail(StrCat("smooth_k = ", smooth_k,
                        ": must be 0 (off) or >= 6 (a quadric's coefficients)"));
+  if (smooth_robust_rounds < 0)
+    return fail(StrCat("smooth_robust_rounds = ", smooth_robust_rounds,
+                       ": must be >= 0"));
+  if (!(smooth_spatial_sigma >= 0.0) || !std::isfinite(smooth_spatial_sigma))
+    return fail(StrCat("smooth_spatial_sigma = ", smooth_spatial_sigma,
+                       ": must be >= 0 (0: uniform weights)"));
   if (num_threads < 0)
     return fail(StrCat("num_threads = ", num_threads, ": must be >= 0"));
   return true;
@@ -313,7 +319,8 @@ PointCloud CleanCloud(const PointCloud& cloud,
   s.smooth_k_used = options.smooth_k;
   if (options.smooth_k > 0)
     s.smoothed_points = internal::JetSmoothPoints(
-        options.smooth_k, options.num_threads, &out.points);
+        options.smooth_k, options.smooth_robust_rounds,
+        options.smooth_spatial_sigma, options.num_threads, &out.points);
   s.output_points = out.size();
   s.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

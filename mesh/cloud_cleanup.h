@@ -45,6 +45,20 @@ struct CloudCleanupOptions {
   // the sweep with CGAL's jet smoothing, which this fit replaced; at k = 128
   // this fit measured the same 0.61 px and +6.1 %.)
   int smooth_k = 128;
+  // Robust refits of each jet (Tukey's biweight of the residuals; 0: plain
+  // least squares). DAISY leaves a tail of points a few pixels inside the
+  // surface; the plain fit followed it: on the 1600 px cloud above, the
+  // smoothed body lay 0.24 ground px inside the truth (the raw cloud's
+  // points within 2 px of it: 0.05), legs 0.21 px; with 2 rounds 0.12 and
+  // 0.22 px.
+  int smooth_robust_rounds = 2;
+  // Gaussian weights of the neighbours by distance, sigma = this x the
+  // median neighbour distance (0: all alike). A uniform fit over k = 128
+  // wraps around a leg's tube and pulls it in; at 1.0 the legs' offset was
+  // -0.11 px and the antennae's -0.03 px instead of -0.22 and -0.21, but
+  // the mesh came out rougher (area +2.4 % against +0.2 % after the mesh
+  // smoothing), so it is off by default.
+  double smooth_spatial_sigma = 0.0;
   // Neighbours used to estimate normals where the cloud has none.
   int normal_k = 16;
   // Re-estimate normals even when the cloud has them.

@@ -158,6 +158,38 @@ TEST(CloudCleanup, JetSmoothingAveragesNoiseAndKeepsCurvature) {
   EXPECT_THROW(CleanCloud(noisy, options, {}, &summary), OptionError);
 }
 
+// A tenth of the points 0.05 inside the unit sphere (the tail stereo leaves
+// behind a silhouette): the plain fit follows them in by about their share
+// of the offset, the robust refits leave the surface where the rest are.
+TEST(CloudCleanup, RobustJetIsNotPulledInByATailOfInnerPoints) {
+  PointCloud cloud = SampleEllipsoid(8000, Eigen::Vector3d(1, 1, 1), 0.005);
+  for (size_t i = 0; i < cloud.size(); i += 10) cloud.points[i] *= 0.95f;
+  auto mean_radius_of_surface_points = [&](const PointCloud& smooth) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i < smooth.size(); ++i)
+      if (i % 10 != 0) sum += smooth.points[i].norm(), ++n;
+    return sum / n;
+  };
+  CloudCleanupOptions options;
+  options.statistical_k = 0;
+  options.smooth_k = 48;
+  CloudCleanupSummary summary;
+  options.smooth_robust_rounds = 0;
+  const double plain =
+      mean_radius_of_surface_points(CleanCloud(cloud, options, {}, &summary));
+  options.smooth_robust_rounds = 2;
+  const double robust =
+      mean_radius_of_surface_points(CleanCloud(cloud, options, {}, &summary));
+  EXPECT_LT(plain, 1.0 - 0.003);  // about 0.995
+  EXPECT_NEAR(robust, 1.0, 0.001);
+  options.smooth_robust_rounds = -1;
+  EXPECT_THROW(CleanCloud(cloud, options, {}, &summary), OptionError);
+  options.smooth_robust_rounds = 2;
+  options.smooth_spatial_sigma = -1.0;
+  EXPECT_THROW(CleanCloud(cloud, options, {}, &summary), OptionError);
+}
+
 TEST(CloudCleanup, BadInputGivesClearErrors) {
   CloudCleanupSummary summary;
   try {

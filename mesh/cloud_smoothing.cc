@@ -14,6 +14,9 @@
 #include <pcl/point_types.h>
 #include <Eigen/Cholesky>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/principal_axes.h"
 
 namespace ento3d::internal {
@@ -27,6 +30,7 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 // the query point's (u, v); false when the fit is degenerate.
 bool ProjectOntoJet(const Eigen::Vector3d& query,
                     const std::vector<Eigen::Vector3d>& neighbours,
+                    int robust_rounds, double spatial_sigma,
                     Eigen::Vector3d* projected) {
   const PrincipalAxes pca = ComputePrincipalAxes(neighbours);
   const Eigen::Vector3d& centre = pca.centroid;
@@ -42,18 +46,48 @@ bool ProjectOntoJet(const Eigen::Vector3d& query,
     b << 1.0, u, v, u * u, u * v, v * v;
     return b;
   };
-  Matrix6d normal = Matrix6d::Zero();
-  Vector6d rhs = Vector6d::Zero();
-  for (const Eigen::Vector3d& q : neighbours) {
-    double h;
-    const Vector6d b = basis(q, &h);
-    normal += b * b.transpose();
-    rhs += h * b;
+  const size_t n = neighbours.size();
+  std::vector<Vector6d> bases(n);
+  std::vector<double> heights(n), prior(n, 1.0), weights(n, 1.0);
+  for (size_t i = 0; i < n; ++i) bases[i] = basis(neighbours[i], &heights[i]);
+  if (spatial_sigma > 0.0) {
+    std::vector<double> squared(n);
+    for (size_t i = 0; i < n; ++i)
+      squared[i] = (neighbours[i] - query).squaredNorm();
+    std::vector<double> sorted = squared;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double sigma2 = spatial_sigma * spatial_sigma * sorted[n / 2];
+    if (sigma2 > 0.0)
+      for (size_t i = 0; i < n; ++i)
+        prior[i] = weights[i] = std::exp(-0.5 * squared[i] / sigma2);
   }
-  const Eigen::LDLT<Matrix6d> solver(normal);
-  if (solver.info() != Eigen::Success || !(solver.rcond() > 1e-12))
-    return false;
-  const Vector6d coefficients = solver.solve(rhs);
+  // Tukey's biweight vanishes beyond this many robust sigmas.
+  constexpr double kTukeySigmas = 3.0;
+  Vector6d coefficients;
+  std::vector<double> residuals(n);
+  for (int round = 0;; ++round) {
+    Matrix6d normal = Matrix6d::Zero();
+    Vector6d rhs = Vector6d::Zero();
+    for (size_t i = 0; i < n; ++i) {
+      normal += weights[i] * bases[i] * bases[i].transpose();
+      rhs += weights[i] * heights[i] * bases[i];
+    }
+    const Eigen::LDLT<Matrix6d> solver(normal);
+    if (solver.info() != Eigen::Success || !(solver.rcond() > 1e-12))
+      return false;
+    coefficients = solver.solve(rhs);
+    if (round == robust_rounds) break;
+    for (size_t i = 0; i < n; ++i)
+      residuals[i] = std::abs(heights[i] - coefficients.dot(bases[i]));
+    std::vector<double> sorted = residuals;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double cutoff = kTukeySigmas * 1.4826 * sorted[n / 2];
+    if (!(cutoff > 0.0)) break;  // an exact fit: nothing to reweight
+    for (size_t i = 0; i < n; ++i) {
+      const double t = residuals[i] / cutoff;
+      weights[i] = t < 1.0 ? prior[i] * (1 - t * t) * (1 - t * t) : 0.0;
+    }
+  }
   double unused;
   const Vector6d b = basis(query, &unused);
   const Eigen::Vector3d local(coefficients.dot(b), b(1), b(2));
@@ -63,8 +97,8 @@ bool ProjectOntoJet(const Eigen::Vector3d& query,
 
 }  // namespace
 
-size_t JetSmoothPoints(int k, int threads,
-                       std::vector<Eigen::Vector3f>* points) {
+size_t JetSmoothPoints(int k, int robust_rounds, double spatial_sigma,
+                       int threads, std::vector<Eigen::Vector3f>* points) {
   // A degree-2 jet has 6 coefficients.
   constexpr int kMinPoints = 6;
   if (k < kMinPoints || points->size() <= size_t(k)) return 0;
@@ -94,7 +128,8 @@ size_t JetSmoothPoints(int k, int threads,
       for (int j = 0; j < found; ++j)
         neighbours.push_back((*points)[index[j]].cast<double>());
       Eigen::Vector3d projected;
-      if (!ProjectOntoJet((*points)[i].cast<double>(), neighbours, &projected))
+      if (!ProjectOntoJet((*points)[i].cast<double>(), neighbours,
+                          robust_rounds, spatial_sigma, &projected))
         continue;
       smoothed[i] = projected.cast<float>();
       ++moved;

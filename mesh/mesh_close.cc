@@ -262,7 +262,7 @@ SurfaceMesh Reversed(const SurfaceMesh& sm, const std::vector<char>& kind) {
 void FillHoles(double max_hole_mm, SurfaceMesh* sm, CloseStats* stats) {
   FillBoundaryCycles(
       [max_hole_mm](const SurfaceMesh& mesh, Halfedge h) {
-        return BoundaryCycleLength(mesh, h) <= max_hole_mm;
+        return BoundaryCycleExtent(mesh, h) <= max_hole_mm;
       },
       /*fair=*/true, sm, &stats->holes_filled, &stats->holes_left);
 }

@@ -126,6 +126,11 @@ json SummaryJson(const MeshPipelineSummary& s) {
             {"self_intersections_left", s.repair.self_intersections_left},
             {"faces", s.repair.output_faces},
             {"seconds", s.repair.seconds}}},
+          {"smoothing",
+           {{"iterations", s.smoothing.iterations},
+            {"area_before_mm2", s.smoothing.area_before_mm2},
+            {"area_after_mm2", s.smoothing.area_after_mm2},
+            {"seconds", s.smoothing.seconds}}},
           {"simplify",
            {{"input_faces", s.simplify.input_faces},
             {"output_faces", s.simplify.output_faces},
@@ -146,6 +151,8 @@ json OptionsJson(const MeshPipelineOptions& o) {
             {"statistical_std_ratio", o.cleanup.statistical_std_ratio},
             {"statistical_local_ratio", o.cleanup.statistical_local_ratio},
             {"smooth_k", o.cleanup.smooth_k},
+            {"smooth_robust_rounds", o.cleanup.smooth_robust_rounds},
+            {"smooth_spatial_sigma", o.cleanup.smooth_spatial_sigma},
             {"radius_mm", o.cleanup.radius_mm},
             {"radius_min_neighbours", o.cleanup.radius_min_neighbours},
             {"normal_k", o.cleanup.normal_k},
@@ -168,6 +175,10 @@ json OptionsJson(const MeshPipelineOptions& o) {
             {"max_hole_edges", o.repair.max_hole_edges},
             {"close_max_hole_fraction", o.repair.close_max_hole_fraction},
             {"remove_self_intersections", o.repair.remove_self_intersections}}},
+          {"smoothing",
+           {{"iterations", o.smoothing.iterations},
+            {"lambda", o.smoothing.lambda},
+            {"mu", o.smoothing.mu}}},
           {"simplify",
            {{"target_faces", o.simplify.target_faces},
             {"max_error_mm", o.simplify.max_error_mm}}},
@@ -182,7 +193,7 @@ json OptionsJson(const MeshPipelineOptions& o) {
 
 bool MeshPipelineOptions::Check(std::string* error) const {
   if (!cleanup.Check(error) || !surface.Check(error) || !repair.Check(error) ||
-      !simplify.Check(error) || !colour.Check(error))
+      !smoothing.Check(error) || !simplify.Check(error) || !colour.Check(error))
     return false;
   if (web_budget_bytes < 4096) {
     *error =
@@ -211,6 +222,7 @@ std::string MeshPipelineSummary::Report() const {
   std::string out;
   if (cleanup.input_points > 0) out += cleanup.Report() + "\n";
   out += surface.Report() + "\n" + repair.Report() + "\n";
+  out += smoothing.Report() + "\n";
   if (simplify.collapsed_edges > 0) out += simplify.Report() + "\n";
   out += colour.Report() + "\n";
   out += StrCat("result: ", topology.Report(), "; ",
@@ -250,6 +262,8 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   SortFaces(&mesh);
   mesh = RepairMesh(mesh, options.repair, &s.repair, source + " (surface)");
   LogInfo(s.repair.Report());
+  SmoothMesh(options.smoothing, &mesh, &s.smoothing);
+  LogInfo(s.smoothing.Report());
   mesh =
       SimplifyMesh(mesh, options.simplify, &s.simplify, source + " (surface)");
   mesh.normals = ComputeVertexNormals(mesh);

@@ -15,6 +15,7 @@
 #include "mesh/cloud_cleanup.h"
 #include "mesh/mesh_repair.h"
 #include "mesh/mesh_simplify.h"
+#include "mesh/mesh_smoothing.h"
 #include "mesh/surface.h"
 #include "mesh/vertex_colour.h"
 
@@ -26,6 +27,8 @@ struct MeshPipelineOptions {
   bool skip_cleanup = false;
   SurfaceOptions surface;
   MeshRepairOptions repair;
+  // Taubin smoothing of the repaired mesh.
+  MeshSmoothingOptions smoothing;
   // Decimation of the full-resolution mesh (0 faces and 0 error: none).
   MeshSimplifyOptions simplify;
   VertexColourOptions colour;
@@ -46,6 +49,7 @@ struct MeshPipelineSummary {
   CloudCleanupSummary cleanup;
   SurfaceSummary surface;
   MeshRepairSummary repair;
+  MeshSmoothingSummary smoothing;
   MeshSimplifySummary simplify;
   VertexColourSummary colour;
   MeshSimplifySummary web_simplify;

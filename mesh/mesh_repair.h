@@ -20,21 +20,19 @@ struct MeshRepairOptions {
   bool remove_self_intersections = true;
   // Closing, last: membranes (open sheets seen from both sides: wings) are
   // made two-sided, closed and of zero volume, and what is still open is
-  // filled and faired where the hole's border is at most this fraction of
-  // the bounding-box diagonal long; 0 closes nothing. Membranes are found by
-  // the input's vertex normals (the cloud's, facing the views that saw each
-  // point: densify's): between a quarter and three quarters of a sheet's
-  // vertices must be seen from behind; regions seen from behind at more
-  // than three quarters are folds turned inside out, and are turned
-  // around. Without normals only holes are filled. On the 1600 px synthetic
-  // specimen (bench/mesh_quality_bench
-  // --close-fraction): from true depth the mesh comes out closed with area
-  // -0.9 % and volume -0.95 % of the truth (open, area -16 %, without); from
-  // the DAISY cloud area +1.65 % (-11.8 % without), still open: 48 holes
-  // longer than the bound, the longest 64 mm. Filling all of them
-  // (--close-fraction 3) closes it, at area +9.3 % and volume -3.0 %.
+  // filled and faired where the diagonal of the bounding box of the hole's
+  // border is at most this fraction of the mesh's bounding-box diagonal; 0
+  // closes nothing. Membranes are found by the input's vertex normals (the
+  // cloud's, facing the views that saw each point: densify's): between a
+  // quarter and three quarters of a sheet's vertices must be seen from
+  // behind; regions seen from behind at more than three quarters are folds
+  // turned inside out, and are turned around. Without normals only holes
+  // are filled. The bound was the border's length (0.1 of the diagonal),
+  // which left the 1600 px synthetic specimen's DAISY mesh open: its
+  // largest hole, the back of the abdomen under the wings, has a border of
+  // 64 mm around an opening 5.3 mm across (0.28 of the diagonal).
   // A filled hole is a guess at unseen surface: the summary counts them.
-  double close_max_hole_fraction = 0.1;
+  double close_max_hole_fraction = 0.3;
 
   bool Check(std::string* error) const;
 };

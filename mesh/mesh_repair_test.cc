@@ -74,13 +74,15 @@ TEST(MeshRepair, ClosingFillsHolesUnderTheBoundOnly) {
   const TriangleMesh still_open = RepairMesh(open, options, &summary);
   EXPECT_FALSE(summary.closed);
   EXPECT_FALSE(MeasureMesh(still_open).has_volume);
-  // Border 2 pi 0.8 = 5.0 mm; bounding-box diagonal about 3.3 mm.
-  options.close_max_hole_fraction = 1.0;
+  // The opening's border (radius 0.8) has a bounding box 2.26 mm across;
+  // the mesh's diagonal is 3.25 mm: a bound of 0.4 of it leaves the
+  // opening open, 0.8 fills it.
+  options.close_max_hole_fraction = 0.4;
   const TriangleMesh bounded = RepairMesh(open, options, &summary);
   EXPECT_FALSE(summary.closed);
   EXPECT_EQ(summary.closing_holes_left, 1u);
   EXPECT_FALSE(MeasureMesh(bounded).has_volume);
-  options.close_max_hole_fraction = 2.0;
+  options.close_max_hole_fraction = 0.8;
   const TriangleMesh closed = RepairMesh(open, options, &summary);
   EXPECT_TRUE(summary.closed) << summary.Report();
   EXPECT_EQ(summary.closing_holes_filled, 1u);
@@ -218,7 +220,9 @@ TEST(MeshRepair, MembraneSeenFromBothSidesIsClosedWithoutVolume) {
   EXPECT_NEAR(m.volume_mm3, sphere_volume, 1e-6 * sphere_volume);
 
   // Seen from one side only, the sheet may be the top of an unseen volume:
-  // it stays open (its border, 8 mm, exceeds the hole bound), no volume.
+  // it stays open (its opening, 2.8 mm across, exceeds the hole bound of
+  // the default 0.3 of the diagonal), no volume.
+  options.close_max_hole_fraction = MeshRepairOptions().close_max_hole_fraction;
   const TriangleMesh cap = RepairMesh(SphereAndSheet(false), options, &summary);
   EXPECT_FALSE(summary.closed) << summary.Report();
   EXPECT_EQ(summary.membrane_faces, 0u);

@@ -43,8 +43,8 @@ struct CloseStats {
 // membrane becomes a separate closed component of zero volume (the sheet and a
 // reversed copy sharing the sheet's border), counting both sides of the
 // membrane in the area as the specimen's exterior does. What remains open is
-// filled (triangulated, refined, faired) where the hole's border is at most
-// `max_hole_mm` long.
+// filled (triangulated, refined, faired) where the bounding box of the hole's
+// border has a diagonal of at most `max_hole_mm`.
 void CloseSurface(const std::set<Point3>& seen_from_behind, double max_hole_mm,
                   SurfaceMesh* sm, CloseStats* stats);
 

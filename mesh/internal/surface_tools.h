@@ -28,7 +28,7 @@ inline Point3 FaceCentroid(const SurfaceMesh& sm, SurfaceMesh::Face_index f) {
                         sm.point(sm.target(sm.next(h))));
 }
 
-// Edges, and length, of the boundary cycle through halfedge `h`.
+// Edges of the boundary cycle through halfedge `h`.
 inline int BoundaryCycleEdges(const SurfaceMesh& sm,
                               SurfaceMesh::Halfedge_index h) {
   int edges = 0;
@@ -38,14 +38,17 @@ inline int BoundaryCycleEdges(const SurfaceMesh& sm,
   }
   return edges;
 }
-inline double BoundaryCycleLength(const SurfaceMesh& sm,
+// Diagonal of the bounding box of the boundary cycle through `h`: the
+// opening's size. Its length is not: a jagged border around a small
+// opening (where a wing's root was cut out) can be ten times longer.
+inline double BoundaryCycleExtent(const SurfaceMesh& sm,
                                   SurfaceMesh::Halfedge_index h) {
-  double length = 0.0;
-  for (SurfaceMesh::Halfedge_index e : CGAL::halfedges_around_face(h, sm)) {
-    length += std::sqrt(
-        CGAL::squared_distance(sm.point(sm.source(e)), sm.point(sm.target(e))));
-  }
-  return length;
+  CGAL::Bbox_3 box;
+  for (SurfaceMesh::Halfedge_index e : CGAL::halfedges_around_face(h, sm))
+    box += sm.point(sm.target(e)).bbox();
+  return std::sqrt(CGAL::square(box.xmax() - box.xmin()) +
+                   CGAL::square(box.ymax() - box.ymin()) +
+                   CGAL::square(box.zmax() - box.zmin()));
 }
 
 // Fills every boundary cycle that `small_enough(sm, h)` accepts:
