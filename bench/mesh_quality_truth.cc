@@ -244,17 +244,16 @@ MeshScores ScoreMesh(const TriangleMesh& mesh, const TruthSurface& truth,
     ++total[label];
     const double cos =
         FaceNormal(mesh, mine.faces[i]).dot(FaceNormal(truth.mesh, nearest[i]));
-    const Eigen::Vector3f& corner0 =
+    // Signed distance from the nearest true face's plane.
+    const Eigen::Vector3f& corner =
         truth.mesh.vertices[truth.mesh.faces[nearest[i]][0]];
-    offset_all[label] +=
-        (mine.points[i] - corner0).dot(FaceNormal(truth.mesh, nearest[i]));
+    const double offset =
+        (mine.points[i] - corner).dot(FaceNormal(truth.mesh, nearest[i]));
+    offset_all[label] += offset;
     if (to_truth[i] <= tau_mm) {
       ++hit[label];
       if (cos < 0.0) ++inverted[label];
-      const Eigen::Vector3f& corner =
-          truth.mesh.vertices[truth.mesh.faces[nearest[i]][0]];
-      offset_sum[label] +=
-          (mine.points[i] - corner).dot(FaceNormal(truth.mesh, nearest[i]));
+      offset_sum[label] += offset;
     }
     cos_sum += std::abs(cos);
   }

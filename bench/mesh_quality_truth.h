@@ -70,12 +70,13 @@ struct PartScores {
   double inside_out = 0.0;
   // Mean signed distance of the mesh samples within tau from the nearest
   // true face's plane, along its outward normal, mm (< 0: the part shrank;
-  // a bias that the unsigned chamfer hides and the volume shows). Wings,
-  // having two sides, average to about zero.
+  // a bias that the unsigned chamfer hides and the volume shows). For the
+  // wings, sheets with no inside, it says which side of the true sheet the
+  // mesh lies on, both of its sides alike.
   double offset_mm = 0.0;
   // The same signed distances over all of the part's mesh samples, times
   // the area each stands for, mm^3: about the volume the mesh adds (> 0)
-  // or lacks (< 0) there, sags of filled holes included.
+  // or lacks (< 0) there, sags of filled holes included (not for wings).
   double offset_volume_mm3 = 0.0;
   size_t truth_samples = 0;
   size_t mesh_samples = 0;
