@@ -53,8 +53,7 @@ std::string MeshTopology::Report() const {
                 degenerate_faces, " degenerate faces");
 }
 
-TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh) {
-  TriangleMesh welded = mesh;
+std::vector<int> FirstVertexAtSamePosition(const TriangleMesh& mesh) {
   std::map<std::tuple<float, float, float>, int> first;
   std::vector<int> id(mesh.vertices.size());
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -63,6 +62,12 @@ TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh) {
         first.emplace(std::make_tuple(p.x(), p.y(), p.z()), static_cast<int>(v))
             .first->second;
   }
+  return id;
+}
+
+TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh) {
+  TriangleMesh welded = mesh;
+  const std::vector<int> id = FirstVertexAtSamePosition(mesh);
   for (Eigen::Vector3i& f : welded.faces) {
     for (int k = 0; k < 3; ++k) f[k] = id[f[k]];
   }

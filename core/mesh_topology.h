@@ -39,6 +39,10 @@ struct MeshTopology {
 MeshTopology AnalyzeTopology(const TriangleMesh& mesh,
                              bool weld_identical_vertices = false);
 
+// Per vertex, the index of the first vertex at exactly the same position
+// (itself where it is the first).
+std::vector<int> FirstVertexAtSamePosition(const TriangleMesh& mesh);
+
 // A copy in which vertices at exactly the same position are one vertex (the
 // first one's attributes kept) and unused vertices are dropped.
 TriangleMesh WeldIdenticalVertices(const TriangleMesh& mesh);

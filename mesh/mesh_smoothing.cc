@@ -4,38 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <unordered_map>
 #include <vector>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 
 namespace ento3d {
-namespace {
-
-// Bit pattern of a position, for welding identical ones.
-struct PositionKey {
-  uint32_t bits[3];
-  bool operator==(const PositionKey& o) const {
-    return bits[0] == o.bits[0] && bits[1] == o.bits[1] && bits[2] == o.bits[2];
-  }
-};
-struct PositionHash {
-  size_t operator()(const PositionKey& k) const {
-    uint64_t h = 1469598103934665603ull;
-    for (uint32_t b : k.bits) h = (h ^ b) * 1099511628211ull;
-    return static_cast<size_t>(h);
-  }
-};
-PositionKey KeyOf(const Eigen::Vector3f& p) {
-  PositionKey key;
-  std::memcpy(key.bits, p.data(), sizeof key.bits);
-  return key;
-}
-
-}  // namespace
-
 bool MeshSmoothingOptions::Check(std::string* error) const {
   if (iterations < 0) {
     *error = "mesh smoothing: iterations must be >= 0";
@@ -69,14 +43,16 @@ void SmoothMesh(const MeshSmoothingOptions& options, TriangleMesh* mesh,
   if (options.iterations == 0 || mesh->faces.empty()) return;
 
   // Distinct positions and, per vertex, its position's index.
-  std::unordered_map<PositionKey, int, PositionHash> index;
+  const std::vector<int> first_at = FirstVertexAtSamePosition(*mesh);
   std::vector<int> node(mesh->vertices.size());
   std::vector<Eigen::Vector3f> position;
   for (size_t v = 0; v < mesh->vertices.size(); ++v) {
-    const auto [it, inserted] = index.emplace(
-        KeyOf(mesh->vertices[v]), static_cast<int>(position.size()));
-    if (inserted) position.push_back(mesh->vertices[v]);
-    node[v] = it->second;
+    if (first_at[v] == static_cast<int>(v)) {
+      node[v] = static_cast<int>(position.size());
+      position.push_back(mesh->vertices[v]);
+    } else {
+      node[v] = node[first_at[v]];
+    }
   }
   // Neighbours of each position, as a compressed adjacency list.
   std::vector<std::pair<int, int>> edges;
