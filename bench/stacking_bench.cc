@@ -15,6 +15,7 @@
 //                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
 //                  [--levels L] [--halo-distance D] [--keep-ratio R]
 //                  [--trim-radius PX] [--trim-passes N] [--clean-distance D]
+//                  [--haze-reach PX] [--haze-ratio R] [--haze-span SLICES]
 //                  [--mask-without-focus]
 //   --gain ... --clean-distance: stacking and masking options other than the
 //               defaults
@@ -171,6 +172,12 @@ Args ParseArgs(int argc, char** argv) {
       a.mask.outline_keep_ratio = std::stod(next());
     else if (k == "--trim-radius")
       a.mask.outline_trim_radius = std::stoi(next());
+    else if (k == "--haze-reach")
+      a.mask.haze_reach_px = std::stoi(next());
+    else if (k == "--haze-span")
+      a.mask.haze_min_depth_span = std::stod(next());
+    else if (k == "--haze-ratio")
+      a.mask.haze_keep_ratio = std::stod(next());
     else if (k == "--trim-passes")
       a.mask.outline_trim_passes = std::stoi(next());
     else if (k == "--clean-distance")
@@ -454,11 +461,15 @@ void QualityTable(const fs::path& folder, const Args& args) {
     }
 
     const MaskOptions& mask_options = args.mask;
+    // The slice map as `ento3d mask` reads it: focus/NAME_index.png.
+    cv::Mat slice_index;
+    result.fusion.index.convertTo(slice_index, CV_32F);
     const MaskResult m = ComputeSpecimenMask(
         result.fusion.image,
         args.mask_with_focus ? result.fusion.focus_ratio : cv::Mat(), cv::Mat(),
         mask_options,
-        args.mask_with_focus ? result.fusion.cleanest_distance : cv::Mat());
+        args.mask_with_focus ? result.fusion.cleanest_distance : cv::Mat(),
+        args.mask_with_focus ? slice_index : cv::Mat());
     mask_counts.Add(CountMask(m.mask, mask, labels, MaskMetricsOptions()));
     // The same on the true all-in-focus image: the masking alone, without
     // what the stack could not bring into focus.

@@ -166,8 +166,20 @@ MaskFolderSummary MaskFolder(const fs::path& folder,
               " does not match the image (restacked?); masking without it");
         }
       }
-      const MaskResult result =
-          ComputeSpecimenMask(image, focus, empty_shot, options.mask, clean);
+      cv::Mat slice_map;
+      const fs::path index_path = folder / "focus" / (name + "_index.png");
+      if (options.use_focus_maps && fs::exists(index_path, ec)) {
+        const cv::Mat index = ReadImage(index_path, ImageReadMode::kUnchanged);
+        if (index.size() == image.size() && index.channels() == 1) {
+          index.convertTo(slice_map, CV_32F);
+        } else {
+          summary.warnings.push_back(
+              name + ": " + index_path.string() +
+              " does not match the image (restacked?); masking without it");
+        }
+      }
+      const MaskResult result = ComputeSpecimenMask(
+          image, focus, empty_shot, options.mask, clean, slice_map);
       WriteImage(mask_path, result.mask);
       WriteImage(
           folder / "masks_colmap" / (image_path.filename().string() + ".png"),

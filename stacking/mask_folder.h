@@ -3,7 +3,8 @@
 // ImageReader.mask_path looks up for image NAME.png; black = ignore),
 // report/masks/NAME.png (the mask's outline and tint over the view, for a
 // person to check) and report/masks_contact_sheet.png. Uses the stacking's
-// focus/NAME_focus.pfm and focus/NAME_clean.png when present. A view that fails
+// focus/NAME_focus.pfm, focus/NAME_clean.png and focus/NAME_index.png (the
+// slice map) when present. A view that fails
 // is reported alone; existing masks are kept unless forced.
 #pragma once
 
@@ -21,8 +22,8 @@ struct MaskFolderOptions {
   MaskOptions mask;
   // A photograph of the empty background (same camera settings), or empty.
   std::filesystem::path empty_shot;
-  // Use focus/NAME_focus.pfm and focus/NAME_clean.png from `ento3d stack`
-  // when they exist.
+  // Use focus/NAME_focus.pfm, focus/NAME_clean.png and focus/NAME_index.png
+  // from `ento3d stack` when they exist.
   bool use_focus_maps = true;
   // Write report/masks/ overlays and the contact sheet.
   bool overlays = true;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -48,10 +50,14 @@ cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
 // next to a leg the background is darkened by the leg's own blur (lens,
 // sensor low-pass), which would make every narrow gap between two legs look
 // like a membrane; a hole too narrow for that is measured along its middle
-// (a wing seen flat has cells two or three pixels wide). Returns how many
+// (a wing seen flat has cells two or three pixels wide). With a slice map,
+// `membranes` gets the tinted holes whose surrounding mask lies within
+// haze_min_depth_span slices: the slice in focus there would show a gap as
+// plain background, so a tint that stays is a membrane, however faint, and
+// the cleanest-slice haze test must not take it. Returns how many holes
 // were filled.
-int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
-              cv::Mat* mask) {
+int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
+              const MaskOptions& options, cv::Mat* mask, cv::Mat* membranes) {
   cv::Mat labels, stats, centroids, inset;
   const cv::Mat background = *mask == 0;
   const int n = cv::connectedComponentsWithStats(background, labels, stats,
@@ -87,7 +93,30 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
       }
     }
   }
-  std::vector<uchar> fill(n, 0);
+  // Depth range of the mask pixels beside each hole.
+  std::vector<float> lo(n, std::numeric_limits<float>::max());
+  std::vector<float> hi(n, std::numeric_limits<float>::lowest());
+  if (!slice_map.empty()) {
+    for (int y = 0; y < labels.rows; ++y) {
+      for (int x = 0; x < labels.cols; ++x) {
+        const int l = labels.at<int>(y, x);
+        if (l <= 0) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int yy = y + dy, xx = x + dx;
+            if (yy < 0 || xx < 0 || yy >= labels.rows || xx >= labels.cols ||
+                labels.at<int>(yy, xx) != 0) {
+              continue;
+            }
+            const float d = slice_map.at<float>(yy, xx);
+            lo[l] = std::min(lo[l], d);
+            hi[l] = std::max(hi[l], d);
+          }
+        }
+      }
+    }
+  }
+  std::vector<uchar> fill(n, 0), membrane(n, 0);
   int filled = 0;
   for (int i = 1; i < n; ++i) {
     if (touches[i]) continue;
@@ -97,6 +126,8 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
     if (area <= options.max_hole_px || tinted) {
       fill[i] = 1;
       ++filled;
+      membrane[i] = tinted && !slice_map.empty() &&
+                    hi[i] - lo[i] < options.haze_min_depth_span;
     }
   }
   for (int y = 0; y < labels.rows; ++y) {
@@ -104,6 +135,14 @@ int FillHoles(const cv::Mat& evidence, const MaskOptions& options,
     uchar* m = mask->ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) {
       if (l[x] > 0 && fill[l[x]]) m[x] = 255;
+    }
+  }
+  *membranes = cv::Mat(mask->size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* m = membranes->ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (l[x] > 0 && membrane[l[x]]) m[x] = 255;
     }
   }
   return filled;
@@ -177,6 +216,100 @@ int TrimMixedOutline(const cv::Mat& evidence, int radius, double ratio,
     }
   }
   return trimmed;
+}
+
+// Pixels whose evidence is under `ratio` of the strongest within `radius`,
+// where the parts that outshine them lie at depths `min_span` or more
+// slices apart: the haze test of PeelDepthHaze.
+cv::Mat DepthHazeCandidates(const cv::Mat& evidence, const cv::Mat& slice_map,
+                            const cv::Mat& mask, int radius, double ratio,
+                            double min_span) {
+  cv::Mat strongest;
+  cv::dilate(evidence, strongest,
+             cv::getStructuringElement(
+                 cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  cv::Mat candidate(evidence.size(), CV_8U, cv::Scalar(0));
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int y = 0; y < evidence.rows; ++y) {
+    const float* e = evidence.ptr<float>(y);
+    const float* top = strongest.ptr<float>(y);
+    const uchar* m = mask.ptr<uchar>(y);
+    uchar* c = candidate.ptr<uchar>(y);
+    for (int x = 0; x < evidence.cols; ++x) {
+      if (!m[x] || e[x] >= ratio * top[x]) continue;
+      // The depth range of the pixels that outshine this one.
+      const float outshine = static_cast<float>(e[x] / ratio);
+      float lo = std::numeric_limits<float>::max();
+      float hi = std::numeric_limits<float>::lowest();
+      for (int dy = -radius; dy <= radius; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= evidence.rows) continue;
+        const float* ee = evidence.ptr<float>(yy);
+        const float* d = slice_map.ptr<float>(yy);
+        for (int dx = -radius; dx <= radius; ++dx) {
+          const int xx = x + dx;
+          if (xx < 0 || xx >= evidence.cols ||
+              dx * dx + dy * dy > radius * radius || ee[xx] < outshine) {
+            continue;
+          }
+          lo = std::min(lo, d[xx]);
+          hi = std::max(hi, d[xx]);
+        }
+      }
+      if (hi - lo >= min_span) c[x] = 255;
+    }
+  }
+  return candidate;
+}
+
+// Defocus haze between parts at different depths: no slice shows it as
+// plain background (each one blurs one of the parts over it), so the
+// cleanest-slice test keeps it, and next to the parts it is as far from
+// the background as a mixed outline pixel. Peels, from the outline inwards
+// (never inside a part), the pixels that DepthHazeCandidates finds. A
+// membrane between veins at one depth is not a candidate. Returns how many.
+int PeelDepthHaze(const cv::Mat& evidence, const cv::Mat& slice_map,
+                  const MaskOptions& options, cv::Mat* mask) {
+  cv::Mat candidate =
+      DepthHazeCandidates(evidence, slice_map, *mask, options.haze_reach_px,
+                          options.haze_keep_ratio, options.haze_min_depth_span);
+  const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  auto inside = [&](int y, int x) {
+    return y >= 0 && x >= 0 && y < mask->rows && x < mask->cols;
+  };
+  // Layer by layer, so that a pixel is judged once its outer neighbour is
+  // gone, as the outline trimming does.
+  std::vector<cv::Point> layer;
+  for (int y = 0; y < mask->rows; ++y) {
+    for (int x = 0; x < mask->cols; ++x) {
+      if (!candidate.at<uchar>(y, x)) continue;
+      for (const auto& d : dirs) {
+        const int yy = y + d[1], xx = x + d[0];
+        if (inside(yy, xx) && !mask->at<uchar>(yy, xx)) {
+          layer.emplace_back(x, y);
+          break;
+        }
+      }
+    }
+  }
+  int peeled = 0;
+  while (!layer.empty()) {
+    for (const cv::Point& p : layer) mask->at<uchar>(p) = 0;
+    peeled += static_cast<int>(layer.size());
+    std::vector<cv::Point> next;
+    for (const cv::Point& p : layer) {
+      for (const auto& d : dirs) {
+        const int yy = p.y + d[1], xx = p.x + d[0];
+        if (inside(yy, xx) && mask->at<uchar>(yy, xx) &&
+            candidate.at<uchar>(yy, xx)) {
+          candidate.at<uchar>(yy, xx) = 0;  // queued once
+          next.emplace_back(xx, yy);
+        }
+      }
+    }
+    layer.swap(next);
+  }
+  return peeled;
 }
 
 // He, Sun and Tang's guided filter of `p` (CV_32F) with grey guide `I`.
@@ -254,6 +387,16 @@ bool MaskOptions::Check(std::string* error) const {
                     ": use a radius 0 to 20 and epsilon > 0");
     return false;
   }
+  if (haze_reach_px < 0 || haze_reach_px > 30 ||
+      !(haze_keep_ratio > 0 && haze_keep_ratio < 1) ||
+      !(haze_min_depth_span > 0)) {
+    *error = StrCat("mask.haze_reach_px = ", haze_reach_px,
+                    ", haze_keep_ratio = ", haze_keep_ratio,
+                    ", haze_min_depth_span = ", haze_min_depth_span,
+                    ": use a reach of 0 (off) to 30 pixels, a ratio in (0, 1) "
+                    "and a span > 0 slices");
+    return false;
+  }
   if (!(min_specimen_fraction >= 0 && min_specimen_fraction < 1)) {
     *error = StrCat("mask.min_specimen_fraction = ", min_specimen_fraction,
                     ": use 0 to 1");
@@ -265,7 +408,8 @@ bool MaskOptions::Check(std::string* error) const {
 MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
                                const cv::Mat& empty_shot,
                                const MaskOptions& options,
-                               const cv::Mat& cleanest_distance) {
+                               const cv::Mat& cleanest_distance,
+                               const cv::Mat& slice_map) {
   std::string error;
   Require<OptionError>(options.Check(&error), "mask: ", error);
   Require(image.type() == CV_8UC3 && !image.empty(),
@@ -279,6 +423,9 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
       cleanest_distance.empty() || (cleanest_distance.type() == CV_32F &&
                                     cleanest_distance.size() == image.size()),
       "mask: the cleanest-slice map is not CV_32F of the image's size");
+  Require(slice_map.empty() ||
+              (slice_map.type() == CV_32F && slice_map.size() == image.size()),
+          "mask: the slice map is not CV_32F of the image's size");
   const BackgroundModel background =
       FitBackgroundModel(image, empty_shot, options.background);
   const cv::Mat focus =
@@ -347,8 +494,10 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
        (textured & (result.evidence >= 0.5 * options.grow_distance))) &
       ~valley;
   cv::Mat mask = Hysteresis(seed, grow);
-  result.holes_filled = FillHoles(result.evidence, options, &mask);
-  if (!haze.empty()) mask.setTo(0, haze);
+  cv::Mat membranes;
+  result.holes_filled =
+      FillHoles(result.evidence, slice_map, options, &mask, &membranes);
+  if (!haze.empty()) mask.setTo(0, haze & ~membranes);
 
   if (options.guided_radius > 0) {
     cv::Mat gray, p;
@@ -363,6 +512,10 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   }
   // Until no outline pixel is mixed: the guided filter and the growth can
   // leave two layers of mixed pixels, the inner one hidden from one pass.
+  if (!slice_map.empty() && options.haze_reach_px > 0) {
+    result.depth_haze_pixels =
+        PeelDepthHaze(result.evidence, slice_map, options, &mask);
+  }
   for (int pass = 0; pass < options.outline_trim_passes; ++pass) {
     if (TrimMixedOutline(result.evidence, options.outline_trim_radius,
                          options.outline_keep_ratio, &mask) == 0) {

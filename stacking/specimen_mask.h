@@ -9,8 +9,9 @@
 // whose colour is tinted (translucent wing cells) are filled, clear
 // background holes between legs are not. Pixels that some focus slice showed
 // as plain background (the stacking's cleanest-slice map) are defocus haze,
-// not specimen. A guided filter then snaps the
-// outline to the image's edges without removing seeded pixels.
+// not specimen; so are dim pixels beside parts at different depths (the
+// stacking's slice map), which no slice shows clean. A guided filter then
+// snaps the outline to the image's edges without removing seeded pixels.
 #pragma once
 
 #include <string>
@@ -61,6 +62,21 @@ struct MaskOptions {
   // least outline_keep_ratio as strong as every mask pixel around it is
   // never peeled, so thin legs stay.
   int outline_trim_passes = 8;
+  // Defocus haze between parts at different depths (two legs crossing in
+  // view, a leg below the body): no slice is free of both parts' blur, so
+  // the cleanest-slice test keeps it. With the stacking's slice map, a mask
+  // pixel whose evidence is under haze_keep_ratio of the strongest within
+  // haze_reach_px, where the pixels that outshine it lie at depths
+  // haze_min_depth_span or more slices apart, is haze; such pixels are
+  // peeled from the outline inwards. Parts within that span of each other
+  // cannot haze the gap between them (the slice in focus shows it clean),
+  // so a tinted hole among them is a membrane that stays. Measured by
+  // stacking_bench on 3 synthetic scenes (seed 1 / 2 / 3: IoU 0.9457 /
+  // 0.9542 / 0.9441 before, 0.9737 / 0.9701 / 0.9748 with both). 0 reach:
+  // off; without a slice map (a single photograph) both are off.
+  int haze_reach_px = 8;
+  double haze_keep_ratio = 0.45;
+  double haze_min_depth_span = 4.0;
   // Holes in the mask are filled when their mean evidence reaches this (a
   // tinted translucent membrane) or they are smaller than max_hole_px.
   double hole_fill_distance = 1.6;
@@ -84,6 +100,8 @@ struct MaskResult {
   cv::Mat evidence;  // CV_32F colour distance / noise (shadows: chromatic)
   // Pixels with some evidence that a slice showed as plain background.
   int haze_pixels = 0;
+  // Pixels peeled as haze between parts at different depths.
+  int depth_haze_pixels = 0;
   cv::Vec3d noise_sigma;
   double specimen_fraction = 0;
   int holes_filled = 0;
@@ -93,12 +111,15 @@ struct MaskResult {
 // `image`: CV_8UC3 (an all-in-focus view). `focus_ratio`: the stacking's
 // CV_32F best focus / noise floor, or empty to measure it on the image.
 // `cleanest_distance`: the stacking's (FusionResult), or empty.
+// `slice_map`: the stacking's CV_32F slice index per pixel (coarse depth;
+// FusionResult::slice_map or focus/NAME_index.png), or empty.
 // `empty_shot`: optional photograph of the empty background. Throws
 // OptionError for bad options, Error for mismatched inputs or a view in
 // which no specimen is found.
 MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
                                const cv::Mat& empty_shot,
                                const MaskOptions& options,
-                               const cv::Mat& cleanest_distance = cv::Mat());
+                               const cv::Mat& cleanest_distance = cv::Mat(),
+                               const cv::Mat& slice_map = cv::Mat());
 
 }  // namespace ento3d

@@ -252,6 +252,107 @@ TEST(SpecimenMask, HazeThatSomeSliceShowsAsBackgroundIsCut) {
                Error);
 }
 
+// Two legs below a body, at depths 10 slices apart, with the blur of both
+// over the gap between them: every slice keeps one leg's blur there, so
+// the cleanest-slice map cannot cut it (beside one leg alone the slice in
+// focus shows the background clean, and that test cuts it). The slice map
+// says the parts that outshine the gap lie at different depths.
+TEST(SpecimenMask, HazeBetweenPartsAtDifferentDepthsIsPeeled) {
+  cv::Mat f = Background();
+  cv::Mat body(kSize, CV_8U, cv::Scalar(0));
+  cv::Mat leg_a(kSize, CV_8U, cv::Scalar(0)), leg_b = leg_a.clone();
+  cv::circle(body, cv::Point(120, 45), 25, 255, cv::FILLED);
+  const cv::Point a0(114, 68), a1(110, 175), b0(126, 68), b1(130, 175);
+  cv::line(leg_a, a0, a1, 255, 3);
+  cv::line(leg_b, b0, b1, 255, 3);
+  const cv::Mat legs = leg_a | leg_b;
+  cv::Mat blur;
+  legs.convertTo(blur, CV_32F, 1.0 / 255);
+  cv::GaussianBlur(blur, blur, cv::Size(), 3);
+  double peak = 0;
+  cv::minMaxLoc(blur, nullptr, &peak);
+  const cv::Mat haze_level = blur * (45.0 / peak);  // grey levels
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 0; x < kSize.width; ++x)
+      f.at<cv::Vec3f>(y, x) -= cv::Vec3f::all(haze_level.at<float>(y, x));
+  f.setTo(cv::Scalar(40, 60, 80), body);
+  f.setTo(cv::Scalar(50, 60, 70), legs);
+  // The haze that no slice clears: within 8 pixels of both legs.
+  cv::Mat to_a, to_b;
+  cv::distanceTransform(~leg_a, to_a, cv::DIST_L2, 5);
+  cv::distanceTransform(~leg_b, to_b, cv::DIST_L2, 5);
+  const cv::Mat haze = (haze_level > 10.0f) & ~legs & ~body;
+  const cv::Mat gap = haze & (to_a <= 8.0f) & (to_b <= 8.0f);
+  ASSERT_GT(cv::countNonZero(gap), 200);
+  // Cleanest slice: the gap's haze stays (80 %); beside one leg it is gone.
+  cv::Mat clean(kSize, CV_32F, cv::Scalar(0.8));
+  cv::Mat gap_clean = haze_level * 0.8;
+  gap_clean.copyTo(clean, gap);
+  clean.setTo(120, body);
+  clean.setTo(40, legs);
+  cv::Mat depth(kSize, CV_32F, cv::Scalar(9));  // filled in by the fusion
+  depth.setTo(10, body);
+  depth.setTo(4, leg_a);
+  depth.setTo(14, leg_b);
+
+  const cv::Mat image = Finish(f);
+  const MaskOptions options;
+  const MaskResult plain =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), options, clean);
+  EXPECT_GT(Recall(plain.mask, gap), 0.5);  // the gap joins the legs
+  EXPECT_LT(Recall(plain.mask, haze & ~gap), 0.1);
+  const MaskResult cut =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), options, clean, depth);
+  EXPECT_LT(Recall(cut.mask, gap), 0.1);
+  EXPECT_GT(cut.depth_haze_pixels, cv::countNonZero(gap) / 2);
+  EXPECT_GT(Recall(cut.mask, legs), 0.98);
+  EXPECT_GT(Recall(cut.mask, body), 0.99);
+  // The same parts at one depth: then the gap is not haze.
+  const MaskResult flat =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), options, clean,
+                          cv::Mat(kSize, CV_32F, cv::Scalar(10)));
+  EXPECT_GT(Recall(flat.mask, gap), 0.5);
+  EXPECT_THROW(ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), options, clean,
+                                   cv::Mat(10, 10, CV_32F)),
+               Error);
+}
+
+// A faint membrane (7 grey levels) between veins: its cleanest slice is
+// within the haze test's 8 grey levels of the background, so without depth
+// it is cut as haze. Veins all at one depth cannot haze the cells between
+// them (the slice in focus would show a gap clean): a membrane.
+TEST(SpecimenMask, FaintMembraneBetweenVeinsAtOneDepthStays) {
+  cv::Mat f = Background();
+  cv::Mat wing(kSize, CV_8U, cv::Scalar(0)), veins = wing.clone();
+  const cv::Point centre(120, 90);
+  const cv::Size axes(50, 25);
+  cv::ellipse(wing, centre, axes, 0, 0, 360, 255, cv::FILLED);
+  cv::ellipse(veins, centre, axes, 0, 0, 360, 255, 1, cv::LINE_8);
+  for (int x = 84; x <= 156; x += 18) {
+    cv::line(veins, cv::Point(x, 60), cv::Point(x, 120), 255, 1);
+  }
+  cv::line(veins, cv::Point(65, 90), cv::Point(175, 90), 255, 1);
+  veins &= wing;
+  const cv::Mat membrane = wing & ~veins;
+  cv::Mat tinted = f - cv::Scalar(7, 7, 7);
+  tinted.copyTo(f, membrane);
+  f.setTo(cv::Scalar(70, 75, 85), veins);
+  cv::Mat clean(kSize, CV_32F, cv::Scalar(0.8));
+  clean.setTo(4, membrane);
+  clean.setTo(30, veins);
+
+  const cv::Mat image = Finish(f);
+  const MaskResult no_depth =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), MaskOptions(), clean);
+  EXPECT_LT(Recall(no_depth.mask, membrane), 0.3);
+  const MaskResult with_depth =
+      ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), MaskOptions(), clean,
+                          cv::Mat(kSize, CV_32F, cv::Scalar(10)));
+  EXPECT_GT(Recall(with_depth.mask, membrane), 0.95);
+  EXPECT_GT(Recall(with_depth.mask, veins), 0.95);
+  EXPECT_LT(Recall(with_depth.mask, ~wing), 0.005);
+}
+
 TEST(SpecimenMask, EmptyBackgroundShotAlsoWorks) {
   const Scene s = MakeScene();
   const cv::Mat empty = Finish(Background() * 1.05);  // brighter exposure
