@@ -266,13 +266,15 @@ cv::Mat DepthHazeCandidates(const cv::Mat& evidence, const cv::Mat& slice_map,
 // plain background (each one blurs one of the parts over it), so the
 // cleanest-slice test keeps it, and next to the parts it is as far from
 // the background as a mixed outline pixel. Peels, from the outline inwards
-// (never inside a part), the pixels that DepthHazeCandidates finds. A
-// membrane between veins at one depth is not a candidate. Returns how many.
+// (never inside a part), the pixels that DepthHazeCandidates finds, but
+// not `membranes` (FillHoles). Returns how many.
 int PeelDepthHaze(const cv::Mat& evidence, const cv::Mat& slice_map,
-                  const MaskOptions& options, cv::Mat* mask) {
+                  const MaskOptions& options, const cv::Mat& membranes,
+                  cv::Mat* mask) {
   cv::Mat candidate =
       DepthHazeCandidates(evidence, slice_map, *mask, options.haze_reach_px,
                           options.haze_keep_ratio, options.haze_min_depth_span);
+  candidate.setTo(0, membranes);
   const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
   auto inside = [&](int y, int x) {
     return y >= 0 && x >= 0 && y < mask->rows && x < mask->cols;
@@ -494,9 +496,11 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
        (textured & (result.evidence >= 0.5 * options.grow_distance))) &
       ~valley;
   cv::Mat mask = Hysteresis(seed, grow);
+  // Depth tells membranes and haze apart (haze_reach_px 0: neither).
+  const cv::Mat depth = options.haze_reach_px > 0 ? slice_map : cv::Mat();
   cv::Mat membranes;
   result.holes_filled =
-      FillHoles(result.evidence, slice_map, options, &mask, &membranes);
+      FillHoles(result.evidence, depth, options, &mask, &membranes);
   if (!haze.empty()) mask.setTo(0, haze & ~membranes);
 
   if (options.guided_radius > 0) {
@@ -512,9 +516,9 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   }
   // Until no outline pixel is mixed: the guided filter and the growth can
   // leave two layers of mixed pixels, the inner one hidden from one pass.
-  if (!slice_map.empty() && options.haze_reach_px > 0) {
+  if (!depth.empty()) {
     result.depth_haze_pixels =
-        PeelDepthHaze(result.evidence, slice_map, options, &mask);
+        PeelDepthHaze(result.evidence, depth, options, membranes, &mask);
   }
   for (int pass = 0; pass < options.outline_trim_passes; ++pass) {
     if (TrimMixedOutline(result.evidence, options.outline_trim_radius,

@@ -72,7 +72,7 @@ struct MaskOptions {
   // cannot haze the gap between them (the slice in focus shows it clean),
   // so a tinted hole among them is a membrane that stays. Measured by
   // stacking_bench on 3 synthetic scenes (seed 1 / 2 / 3: IoU 0.9457 /
-  // 0.9542 / 0.9441 before, 0.9737 / 0.9701 / 0.9748 with both). 0 reach:
+  // 0.9542 / 0.9441 before, 0.9720 / 0.9697 / 0.9746 with both). 0 reach:
   // off; without a slice map (a single photograph) both are off.
   int haze_reach_px = 8;
   double haze_keep_ratio = 0.45;
