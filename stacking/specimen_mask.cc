@@ -45,19 +45,24 @@ cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
   return out;
 }
 
+// What FillHoles filled.
+constexpr uchar kFilledHole = 1;
+constexpr uchar kMembrane = 2;
+
 // Fills background components that do not touch the frame's border and
 // are small or tinted. The tint is measured away from the hole's outline:
 // next to a leg the background is darkened by the leg's own blur (lens,
 // sensor low-pass), which would make every narrow gap between two legs look
 // like a membrane; a hole too narrow for that is measured along its middle
-// (a wing seen flat has cells two or three pixels wide). With a slice map,
-// `membranes` gets the tinted holes whose surrounding mask lies within
-// haze_min_depth_span slices: the slice in focus there would show a gap as
-// plain background, so a tint that stays is a membrane, however faint, and
-// the cleanest-slice haze test must not take it. Returns how many holes
-// were filled.
+// (a wing seen flat has cells two or three pixels wide). `holes` gets
+// kFilledHole where a hole was filled, or kMembrane where (with a slice
+// map) it is tinted and membrane_depth_share of the mask around it lies
+// within haze_min_depth_span slices: the slice in focus there would show a
+// gap between those parts as plain background, so a tint that stays is a
+// membrane, however faint, and neither haze test may take it. Returns how
+// many holes were filled.
 int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
-              const MaskOptions& options, cv::Mat* mask, cv::Mat* membranes) {
+              const MaskOptions& options, cv::Mat* mask, cv::Mat* holes) {
   cv::Mat labels, stats, centroids, inset;
   const cv::Mat background = *mask == 0;
   const int n = cv::connectedComponentsWithStats(background, labels, stats,
@@ -93,29 +98,42 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
       }
     }
   }
-  // Depth range of the mask pixels beside each hole.
-  std::vector<float> lo(n, std::numeric_limits<float>::max());
-  std::vector<float> hi(n, std::numeric_limits<float>::lowest());
+  // Depths of the mask pixels beside each hole (each pixel once per hole).
+  std::vector<std::vector<float>> border_depths(n);
   if (!slice_map.empty()) {
     for (int y = 0; y < labels.rows; ++y) {
       for (int x = 0; x < labels.cols; ++x) {
-        const int l = labels.at<int>(y, x);
-        if (l <= 0) continue;
+        if (labels.at<int>(y, x) != 0) continue;
+        int seen[8], count_seen = 0;
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
             const int yy = y + dy, xx = x + dx;
-            if (yy < 0 || xx < 0 || yy >= labels.rows || xx >= labels.cols ||
-                labels.at<int>(yy, xx) != 0) {
+            if (yy < 0 || xx < 0 || yy >= labels.rows || xx >= labels.cols) {
               continue;
             }
-            const float d = slice_map.at<float>(yy, xx);
-            lo[l] = std::min(lo[l], d);
-            hi[l] = std::max(hi[l], d);
+            const int l = labels.at<int>(yy, xx);
+            if (l <= 0 ||
+                std::find(seen, seen + count_seen, l) != seen + count_seen) {
+              continue;
+            }
+            seen[count_seen++] = l;
+            border_depths[l].push_back(slice_map.at<float>(y, x));
           }
         }
       }
     }
   }
+  // The largest share of a hole's border within one depth span.
+  auto share_at_one_depth = [&](std::vector<float>& depths) {
+    if (depths.empty()) return 0.0;
+    std::sort(depths.begin(), depths.end());
+    size_t best = 0;
+    for (size_t i = 0, j = 0; j < depths.size(); ++j) {
+      while (depths[j] - depths[i] >= options.haze_min_depth_span) ++i;
+      best = std::max(best, j - i + 1);
+    }
+    return static_cast<double>(best) / depths.size();
+  };
   std::vector<uchar> fill(n, 0), membrane(n, 0);
   int filled = 0;
   for (int i = 1; i < n; ++i) {
@@ -126,8 +144,9 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
     if (area <= options.max_hole_px || tinted) {
       fill[i] = 1;
       ++filled;
-      membrane[i] = tinted && !slice_map.empty() &&
-                    hi[i] - lo[i] < options.haze_min_depth_span;
+      membrane[i] =
+          tinted && !slice_map.empty() &&
+          share_at_one_depth(border_depths[i]) >= options.membrane_depth_share;
     }
   }
   for (int y = 0; y < labels.rows; ++y) {
@@ -137,12 +156,13 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
       if (l[x] > 0 && fill[l[x]]) m[x] = 255;
     }
   }
-  *membranes = cv::Mat(mask->size(), CV_8U, cv::Scalar(0));
+  *holes = cv::Mat(mask->size(), CV_8U, cv::Scalar(0));
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
-    uchar* m = membranes->ptr<uchar>(y);
+    uchar* m = holes->ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      if (l[x] > 0 && membrane[l[x]]) m[x] = 255;
+      if (l[x] > 0 && fill[l[x]])
+        m[x] = membrane[l[x]] ? kMembrane : kFilledHole;
     }
   }
   return filled;
@@ -265,16 +285,17 @@ cv::Mat DepthHazeCandidates(const cv::Mat& evidence, const cv::Mat& slice_map,
 // Defocus haze between parts at different depths: no slice shows it as
 // plain background (each one blurs one of the parts over it), so the
 // cleanest-slice test keeps it, and next to the parts it is as far from
-// the background as a mixed outline pixel. Peels, from the outline inwards
-// (never inside a part), the pixels that DepthHazeCandidates finds, but
-// not `membranes` (FillHoles). Returns how many.
+// the background as a mixed outline pixel. Peels, from the outline and from
+// filled holes inwards (never inside a part), the pixels that
+// DepthHazeCandidates finds, but not membranes (FillHoles' `holes`).
+// Returns how many.
 int PeelDepthHaze(const cv::Mat& evidence, const cv::Mat& slice_map,
-                  const MaskOptions& options, const cv::Mat& membranes,
+                  const MaskOptions& options, const cv::Mat& holes,
                   cv::Mat* mask) {
   cv::Mat candidate =
       DepthHazeCandidates(evidence, slice_map, *mask, options.haze_reach_px,
                           options.haze_keep_ratio, options.haze_min_depth_span);
-  candidate.setTo(0, membranes);
+  candidate.setTo(0, holes == kMembrane);
   const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
   auto inside = [&](int y, int x) {
     return y >= 0 && x >= 0 && y < mask->rows && x < mask->cols;
@@ -285,6 +306,11 @@ int PeelDepthHaze(const cv::Mat& evidence, const cv::Mat& slice_map,
   for (int y = 0; y < mask->rows; ++y) {
     for (int x = 0; x < mask->cols; ++x) {
       if (!candidate.at<uchar>(y, x)) continue;
+      // A filled hole was background: its haze is peeled from inside it.
+      if (holes.at<uchar>(y, x) == kFilledHole) {
+        layer.emplace_back(x, y);
+        continue;
+      }
       for (const auto& d : dirs) {
         const int yy = y + d[1], xx = x + d[0];
         if (inside(yy, xx) && !mask->at<uchar>(yy, xx)) {
@@ -391,12 +417,14 @@ bool MaskOptions::Check(std::string* error) const {
   }
   if (haze_reach_px < 0 || haze_reach_px > 30 ||
       !(haze_keep_ratio > 0 && haze_keep_ratio < 1) ||
-      !(haze_min_depth_span > 0)) {
+      !(haze_min_depth_span > 0) ||
+      !(membrane_depth_share > 0 && membrane_depth_share <= 1)) {
     *error = StrCat("mask.haze_reach_px = ", haze_reach_px,
                     ", haze_keep_ratio = ", haze_keep_ratio,
                     ", haze_min_depth_span = ", haze_min_depth_span,
-                    ": use a reach of 0 (off) to 30 pixels, a ratio in (0, 1) "
-                    "and a span > 0 slices");
+                    ", membrane_depth_share = ", membrane_depth_share,
+                    ": use a reach of 0 (off) to 30 pixels, a ratio in (0, 1), "
+                    "a span > 0 slices and a share in (0, 1]");
     return false;
   }
   if (!(min_specimen_fraction >= 0 && min_specimen_fraction < 1)) {
@@ -498,10 +526,10 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   cv::Mat mask = Hysteresis(seed, grow);
   // Depth tells membranes and haze apart (haze_reach_px 0: neither).
   const cv::Mat depth = options.haze_reach_px > 0 ? slice_map : cv::Mat();
-  cv::Mat membranes;
+  cv::Mat holes;
   result.holes_filled =
-      FillHoles(result.evidence, depth, options, &mask, &membranes);
-  if (!haze.empty()) mask.setTo(0, haze & ~membranes);
+      FillHoles(result.evidence, depth, options, &mask, &holes);
+  if (!haze.empty()) mask.setTo(0, haze & (holes != kMembrane));
 
   if (options.guided_radius > 0) {
     cv::Mat gray, p;
@@ -518,7 +546,7 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
   // leave two layers of mixed pixels, the inner one hidden from one pass.
   if (!depth.empty()) {
     result.depth_haze_pixels =
-        PeelDepthHaze(result.evidence, depth, options, membranes, &mask);
+        PeelDepthHaze(result.evidence, depth, options, holes, &mask);
   }
   for (int pass = 0; pass < options.outline_trim_passes; ++pass) {
     if (TrimMixedOutline(result.evidence, options.outline_trim_radius,

@@ -68,15 +68,22 @@ struct MaskOptions {
   // pixel whose evidence is under haze_keep_ratio of the strongest within
   // haze_reach_px, where the pixels that outshine it lie at depths
   // haze_min_depth_span or more slices apart, is haze; such pixels are
-  // peeled from the outline inwards. Parts within that span of each other
-  // cannot haze the gap between them (the slice in focus shows it clean),
-  // so a tinted hole among them is a membrane that stays. Measured by
-  // stacking_bench on 3 synthetic scenes (seed 1 / 2 / 3: IoU 0.9457 /
-  // 0.9542 / 0.9441 before, 0.9720 / 0.9697 / 0.9746 with both). 0 reach:
-  // off; without a slice map (a single photograph) both are off.
+  // peeled from the outline and from filled holes inwards. Parts within
+  // that span of each other cannot haze the gap between them (the slice in
+  // focus shows it clean), so a tinted hole with membrane_depth_share of
+  // the mask around it at one depth is a membrane that stays, whatever the
+  // cleanest slice shows. Measured by stacking_bench on 7 synthetic scenes
+  // (mask IoU without / with both; the values were chosen on seeds 1-5):
+  // seeds 1-5 0.9457 / 0.9542 / 0.9441 / 0.9427 / 0.9535 -> 0.9740 /
+  // 0.9711 / 0.9703 / 0.9733 / 0.9717; held out, seeds 6 and 7: 0.9664 /
+  // 0.9701 -> 0.9725 / 0.9772. Wings pay some of it (seed 1: wing recall
+  // 0.958 -> 0.907): membrane beside a part at another depth is hazed
+  // too. 0 reach: off; without a slice map (a single photograph) both are
+  // off.
   int haze_reach_px = 8;
   double haze_keep_ratio = 0.45;
   double haze_min_depth_span = 4.0;
+  double membrane_depth_share = 0.7;
   // Holes in the mask are filled when their mean evidence reaches this (a
   // tinted translucent membrane) or they are smaller than max_hole_px.
   double hole_fill_distance = 1.6;

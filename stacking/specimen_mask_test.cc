@@ -307,6 +307,31 @@ TEST(SpecimenMask, HazeBetweenPartsAtDifferentDepthsIsPeeled) {
   EXPECT_GT(cut.depth_haze_pixels, cv::countNonZero(gap) / 2);
   EXPECT_GT(Recall(cut.mask, legs), 0.98);
   EXPECT_GT(Recall(cut.mask, body), 0.99);
+  // Feet joined, and the gap between the legs darker (a third part's blur
+  // too): it is a tinted hole, filled, and peeled from inside.
+  cv::Mat between(kSize, CV_8U, cv::Scalar(0));
+  const std::vector<cv::Point> quad = {a0, b0, b1, a1};
+  cv::fillConvexPoly(between, quad, 255);
+  between &= ~legs & ~body;
+  cv::Mat joined = f.clone(), joined_clean = clean.clone();
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 0; x < kSize.width; ++x)
+      if (between.at<uchar>(y, x)) {
+        joined.at<cv::Vec3f>(y, x) -= cv::Vec3f::all(12);
+        joined_clean.at<float>(y, x) = 0.8f * (haze_level.at<float>(y, x) + 12);
+      }
+  const cv::Point foot(0, 3);
+  cv::line(joined, a1 - foot, b1 - foot, cv::Scalar(50, 60, 70), 3);
+  cv::line(joined_clean, a1 - foot, b1 - foot, cv::Scalar(40), 3);
+  cv::Mat joined_depth = depth.clone();
+  cv::line(joined_depth, a1 - foot, b1 - foot, cv::Scalar(14), 3);
+  const cv::Mat closed_gap = between & (to_a <= 8.0f) & (to_b <= 8.0f);
+  const MaskResult closed =
+      ComputeSpecimenMask(Finish(joined), cv::Mat(), cv::Mat(), options,
+                          joined_clean, joined_depth);
+  EXPECT_GT(closed.holes_filled, 0);
+  EXPECT_LT(Recall(closed.mask, closed_gap), 0.1);
+  EXPECT_GT(Recall(closed.mask, legs), 0.98);
   // The same parts at one depth: then the gap is not haze.
   const MaskResult flat =
       ComputeSpecimenMask(image, cv::Mat(), cv::Mat(), options, clean,
