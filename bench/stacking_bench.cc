@@ -576,6 +576,16 @@ int StackOnly(const fs::path& dir) {
       r.fusion.select_seconds, r.fusion.blend_seconds,
       100 * r.fusion.background_fraction, reused);
   (void)again;
+  // The masks of the fused view, as `ento3d mask` makes them from the
+  // stacking's maps (not part of the stacking's speed target).
+  start = Clock::now();
+  cv::Mat slice_index;
+  r.fusion.index.convertTo(slice_index, CV_32F);
+  const MaskResult m = ComputeSpecimenMask(
+      r.fusion.image, r.fusion.focus_ratio, cv::Mat(), MaskOptions(),
+      r.fusion.cleanest_distance, slice_index);
+  std::printf("masking %.3f s (%d pixels peeled as depth haze)\n",
+              SecondsSince(start), m.depth_haze_pixels);
   // For the parent's table.
   std::FILE* times = std::fopen((dir / "times.txt").c_str(), "a");
   if (times == nullptr) return 1;
