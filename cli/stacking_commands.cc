@@ -123,8 +123,14 @@ void AddMask(CLI::App& app) {
   cmd->add_option("--background-degree", o->mask.mask.background.degree,
                   "Degree of the background colour polynomial")
       ->capture_default_str();
+  cmd->add_option("--haze-reach", o->mask.mask.haze_reach_px,
+                  "Pixels within which a part's defocus haze is peeled where "
+                  "parts at different depths meet (from the stack's slice "
+                  "map; 0: off)")
+      ->capture_default_str();
   cmd->add_flag("--no-focus", o->no_focus,
-                "Ignore focus/NAME_focus.pfm from `ento3d stack`");
+                "Ignore focus/NAME_focus.pfm, _clean.png and _index.png from "
+                "`ento3d stack`");
   cmd->add_flag("--no-overlays", o->no_overlays,
                 "Do not write report/masks/ overlays");
   cmd->add_option("--views", o->mask.views, "Only these views (names)");

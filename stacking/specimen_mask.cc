@@ -161,8 +161,9 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
     const int* l = labels.ptr<int>(y);
     uchar* m = holes->ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      if (l[x] > 0 && fill[l[x]])
+      if (l[x] > 0 && fill[l[x]]) {
         m[x] = membrane[l[x]] ? kMembrane : kFilledHole;
+      }
     }
   }
   return filled;
@@ -542,12 +543,14 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
     // edge, but never removes seeds nor adds pixels without evidence.
     mask = ((q > 0.5f) & grow) | seed | (mask & (q > 0.25f));
   }
-  // Until no outline pixel is mixed: the guided filter and the growth can
-  // leave two layers of mixed pixels, the inner one hidden from one pass.
+  // Haze between parts first: the trimming below judges each outline
+  // pixel against its neighbours, and a layer of haze would shelter them.
   if (!depth.empty()) {
     result.depth_haze_pixels =
         PeelDepthHaze(result.evidence, depth, options, holes, &mask);
   }
+  // Until no outline pixel is mixed: the guided filter and the growth can
+  // leave two layers of mixed pixels, the inner one hidden from one pass.
   for (int pass = 0; pass < options.outline_trim_passes; ++pass) {
     if (TrimMixedOutline(result.evidence, options.outline_trim_radius,
                          options.outline_keep_ratio, &mask) == 0) {
