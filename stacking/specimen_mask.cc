@@ -45,18 +45,21 @@ cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
   return out;
 }
 
-// What FillHoles filled.
-constexpr uchar kFilledHole = 1;
-constexpr uchar kMembrane = 2;
+// What FillHoles filled: a hole small enough to be texture, a tinted one
+// (a membrane or the haze of parts around it), or a tinted one that only a
+// membrane can explain.
+constexpr uchar kSmallHole = 1;
+constexpr uchar kTintedHole = 2;
+constexpr uchar kMembrane = 3;
 
 // Fills background components that do not touch the frame's border and
 // are small or tinted. The tint is measured away from the hole's outline:
 // next to a leg the background is darkened by the leg's own blur (lens,
 // sensor low-pass), which would make every narrow gap between two legs look
 // like a membrane; a hole too narrow for that is measured along its middle
-// (a wing seen flat has cells two or three pixels wide). `holes` gets
-// kFilledHole where a hole was filled, or kMembrane where (with a slice
-// map) it is tinted and membrane_depth_share of the mask around it lies
+// (a wing seen flat has cells two or three pixels wide). `holes` gets the
+// kind of each filled hole: kMembrane where (with a slice map) it is
+// tinted and membrane_depth_share of the mask around it lies
 // within haze_min_depth_span slices: the slice in focus there would show a
 // gap between those parts as plain background, so a tint that stays is a
 // membrane, however faint, and neither haze test may take it. Returns how
@@ -134,7 +137,7 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
     }
     return static_cast<double>(best) / depths.size();
   };
-  std::vector<uchar> fill(n, 0), membrane(n, 0);
+  std::vector<uchar> kind(n, 0);
   int filled = 0;
   for (int i = 1; i < n; ++i) {
     if (touches[i]) continue;
@@ -142,28 +145,25 @@ int FillHoles(const cv::Mat& evidence, const cv::Mat& slice_map,
     const bool tinted =
         count[i] > 0 && sum[i] / count[i] >= options.hole_fill_distance;
     if (area <= options.max_hole_px || tinted) {
-      fill[i] = 1;
       ++filled;
-      membrane[i] =
-          tinted && !slice_map.empty() &&
-          share_at_one_depth(border_depths[i]) >= options.membrane_depth_share;
+      if (!tinted) {
+        kind[i] = kSmallHole;
+      } else if (!slice_map.empty() && share_at_one_depth(border_depths[i]) >=
+                                           options.membrane_depth_share) {
+        kind[i] = kMembrane;
+      } else {
+        kind[i] = kTintedHole;
+      }
     }
   }
+  *holes = cv::Mat(mask->size(), CV_8U);
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     uchar* m = mask->ptr<uchar>(y);
+    uchar* h = holes->ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) {
-      if (l[x] > 0 && fill[l[x]]) m[x] = 255;
-    }
-  }
-  *holes = cv::Mat(mask->size(), CV_8U, cv::Scalar(0));
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    uchar* m = holes->ptr<uchar>(y);
-    for (int x = 0; x < labels.cols; ++x) {
-      if (l[x] > 0 && fill[l[x]]) {
-        m[x] = membrane[l[x]] ? kMembrane : kFilledHole;
-      }
+      h[x] = kind[l[x]];
+      if (h[x]) m[x] = 255;
     }
   }
   return filled;
@@ -307,8 +307,9 @@ int PeelDepthHaze(const cv::Mat& evidence, const cv::Mat& slice_map,
   for (int y = 0; y < mask->rows; ++y) {
     for (int x = 0; x < mask->cols; ++x) {
       if (!candidate.at<uchar>(y, x)) continue;
-      // A filled hole was background: its haze is peeled from inside it.
-      if (holes.at<uchar>(y, x) == kFilledHole) {
+      // A hole filled for its tint was background: its haze is peeled from
+      // inside it (a small one may be the texture of a part: not from it).
+      if (holes.at<uchar>(y, x) == kTintedHole) {
         layer.emplace_back(x, y);
         continue;
       }

@@ -75,7 +75,7 @@ struct MaskOptions {
   // cleanest slice shows. Measured by stacking_bench on 7 synthetic scenes
   // (mask IoU without / with both; the values were chosen on seeds 1-5):
   // seeds 1-5 0.9457 / 0.9542 / 0.9441 / 0.9427 / 0.9535 -> 0.9740 /
-  // 0.9711 / 0.9703 / 0.9733 / 0.9717; held out, seeds 6 and 7: 0.9664 /
+  // 0.9711 / 0.9704 / 0.9733 / 0.9717; held out, seeds 6 and 7: 0.9664 /
   // 0.9701 -> 0.9725 / 0.9772. Wings pay some of it (seed 1: wing recall
   // 0.958 -> 0.907): membrane beside a part at another depth is hazed
   // too. 0 reach: off; without a slice map (a single photograph) both are
