@@ -1,6 +1,8 @@
 // Throughput of dense DAISY descriptors (megapixels per second) and the
 // memory they take, at the reference paper's 5 MP and at 1 MP, masked and
 // unmasked. Google Benchmark; run build/bench/daisy_descriptor_bench.
+// Its flags are Google Benchmark's own (--help lists them); unlike
+// BENCHMARK_MAIN, an unknown flag exits with 2, as the other benches do.
 #include <thread>
 
 #include <benchmark/benchmark.h>
@@ -65,4 +67,10 @@ BENCHMARK(BM_DenseDaisy)
 }  // namespace
 }  // namespace ento3d
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);  // --help: prints the flags, exits 0
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -26,15 +26,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "core/image_io.h"
 #include "core/ply_io.h"
@@ -275,101 +276,181 @@ void TruthPixelCheck(const fs::path& folder, const std::vector<MvsView>& views,
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: daisy_mvs_bench SYNTH_FOLDER [--stride N] [--runs R] "
-                 "[--radius PX] [--no-strict] [--ncc-radius PX] [--ncc-search "
-                 "PX] [--ncc-margin PX] [--no-fill] [--no-hmask] "
-                 "[--shading-sigma S] [--refine-steps N] [--truth-check] "
-                 "[--store DIR]\n");
-    return 2;
-  }
-  const fs::path folder = argv[1];
+// The library's options as `ento3d densify` sets them in a rig folder (the
+// lamp moves with the camera), matching every second pixel.
+DaisyMvsOptions BenchOptions() {
   DaisyMvsOptions options;
   options.stride = 2;
-  // As `ento3d densify` in a rig folder: the lamp moves with the camera.
   options.camera_lamp = true;
-  int runs = 1;
-  bool strict = true;
-  int radius = 0;  // 0: the paper's 15 px scaled to the image width
+  return options;
+}
+
+struct Args {
+  fs::path folder;  // SYNTH_FOLDER
+  DaisyMvsOptions options = BenchOptions();
+  int runs = 1;        // the time is their median
+  bool strict = true;  // also score the paper's strict carving
+  int radius = 0;      // 0: the paper's 15 px scaled to the image width
   bool truth_check = false, truth_only = false;
   // Per-view depths are stored here and reused while current, so that the
   // cross-view filter and fusion can be compared without matching again.
   fs::path store_folder;
-  for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--stride") && i + 1 < argc)
-      options.stride = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--min-texture") && i + 1 < argc)
-      options.min_texture_std = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--ncc-shading-sigma") && i + 1 < argc)
-      options.ncc_shading_removal_sigma = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--ncc-min-texture") && i + 1 < argc)
-      options.ncc_min_texture_std = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
-      runs = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--radius") && i + 1 < argc)
-      radius = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--shading-sigma") && i + 1 < argc)
-      options.shading_removal_sigma = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--ncc-radius") && i + 1 < argc)
-      options.ncc_window_radius = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--ncc-margin") && i + 1 < argc)
-      options.ncc_silhouette_margin_px = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--no-fill"))
-      options.fill_background = false;
-    else if (!std::strcmp(argv[i], "--no-hmask"))
-      options.mask_descriptor_histograms = false;
-    else if (!std::strcmp(argv[i], "--ncc-search") && i + 1 < argc)
-      options.ncc_search_ground_px = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--refine-steps") && i + 1 < argc)
-      options.refinement_steps = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--consistency-px") && i + 1 < argc)
-      options.consistency_ground_px = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--min-consistent") && i + 1 < argc)
-      options.min_consistent_pairs = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--thin") && i + 1 < argc)
-      options.thin_part_max_half_width = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--cross-view") && i + 1 < argc)
-      options.cross_view_min_views = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--cross-view-px") && i + 1 < argc)
-      options.cross_view_ground_px = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--cross-view-views") && i + 1 < argc)
-      options.cross_view_neighbours = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--cross-view-angle") && i + 1 < argc)
-      options.cross_view_max_angle_deg = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--no-average"))
-      options.cross_view_average = false;
-    else if (!std::strcmp(argv[i], "--ratio") && i + 1 < argc)
-      options.ratio_threshold = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--carve") && i + 1 < argc)
-      options.search_carving_views = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--carve-misses") && i + 1 < argc)
-      options.search_carving_misses = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--no-strict"))
-      strict = false;
-    else if (!std::strcmp(argv[i], "--truth-check"))
-      truth_check = true;
-    else if (!std::strcmp(argv[i], "--truth-only"))
-      truth_only = true;
-    else if (!std::strcmp(argv[i], "--store") && i + 1 < argc)
-      store_folder = argv[++i];
-  }
+};
+
+// What is matched and how: the descriptors and the depth search.
+void AddMatchingFlags(CLI::App& app, DaisyMvsOptions* o) {
+  app.add_option("--stride", o->stride, "Match every N-th pixel in x and y")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("--min-texture", o->min_texture_std,
+                 "Leave unmatched the pixels whose grey levels vary by less "
+                 "than this standard deviation over the descriptor's "
+                 "support (0 = match all)")
+      ->capture_default_str();
+  app.add_option("--shading-sigma", o->shading_removal_sigma,
+                 "Divide images by their Gaussian blur of this sigma before "
+                 "the descriptors (0 = the camera lamp's: 4 at 1600 px, "
+                 "scaled to the image width)")
+      ->capture_default_str();
+  bench::AddOffFlag(app, "--no-fill", &o->fill_background,
+                    "Leave the background outside the masks as it is instead "
+                    "of filling it from the nearest specimen pixel");
+  bench::AddOffFlag(app, "--no-hmask", &o->mask_descriptor_histograms,
+                    "Compare all descriptor histograms, not only those whose "
+                    "grid point lies inside the reference view's mask");
+  app.add_option("--refine-steps", o->refinement_steps,
+                 "Sub-sample refinement steps per sample (0 = parabola only)")
+      ->capture_default_str();
+  app.add_option("--ratio", o->ratio_threshold,
+                 "Accept the best depth only if S_best / S_second exceeds "
+                 "this")
+      ->capture_default_str();
+  app.add_option("--carve", o->search_carving_views,
+                 "Views about 90 degrees away whose masks bound the depth "
+                 "search (the visual hull; 0 = the whole bounding sphere)")
+      ->capture_default_str();
+  app.add_option("--carve-misses", o->search_carving_misses,
+                 "Of those, masks a searched point may fall outside")
+      ->capture_default_str();
+  app.add_option("--consistency-px", o->consistency_ground_px,
+                 "Two depths of a pixel agree within this many ground pixels")
+      ->capture_default_str();
+  app.add_option("--min-consistent", o->min_consistent_pairs,
+                 "Neighbour pairs (itself included) that must agree on a "
+                 "depth")
+      ->capture_default_str();
+}
+
+// The photometric (NCC) refinement and the thin parts.
+void AddRefinementFlags(CLI::App& app, DaisyMvsOptions* o) {
+  app.add_option("--ncc-radius", o->ncc_window_radius,
+                 "Photometric refinement window radius in pixels (0 = off)")
+      ->capture_default_str();
+  app.add_option("--ncc-search", o->ncc_search_ground_px,
+                 "Photometric refinement search range, +- ground pixels")
+      ->capture_default_str();
+  app.add_option("--ncc-margin", o->ncc_silhouette_margin_px,
+                 "Pixels at a mask's edge left out of refinement windows")
+      ->capture_default_str();
+  app.add_option("--ncc-min-texture", o->ncc_min_texture_std,
+                 "Keep the matched depth where the NCC window's grey levels "
+                 "vary by less than this standard deviation")
+      ->capture_default_str();
+  app.add_option("--ncc-shading-sigma", o->ncc_shading_removal_sigma,
+                 "Divide images by their blur of this sigma before the NCC "
+                 "refinement (0 = the grey images as they are)")
+      ->capture_default_str();
+  app.add_option("--thin", o->thin_part_max_half_width,
+                 "Move the depths on parts at most this many DAISY radii wide "
+                 "either side of their centre line from the part's axis to "
+                 "its round surface (0 = off)")
+      ->capture_default_str();
+}
+
+// Cross-view consistency and averaging of the depth maps.
+void AddCrossViewFlags(CLI::App& app, DaisyMvsOptions* o) {
+  app.add_option("--cross-view", o->cross_view_min_views,
+                 "Remove a depth that fewer than this many other views' "
+                 "depth maps agree with (0 = never)")
+      ->capture_default_str();
+  app.add_option("--cross-view-px", o->cross_view_ground_px,
+                 "Depths of other views agree within this many ground pixels")
+      ->capture_default_str();
+  app.add_option("--cross-view-views", o->cross_view_neighbours,
+                 "Views whose depth maps are read (0: the views matched "
+                 "with)")
+      ->capture_default_str();
+  app.add_option("--cross-view-angle", o->cross_view_max_angle_deg,
+                 "Those views see the scene centre at most this many degrees "
+                 "from the reference view")
+      ->capture_default_str();
+  bench::AddOffFlag(app, "--no-average", &o->cross_view_average,
+                    "Keep each depth instead of replacing it by the median "
+                    "of itself and the agreeing ones");
+}
+
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("SYNTH_FOLDER", args->folder,
+                 "Synthetic specimen folder (`ento3d synth --slices 1 "
+                 "--with-masks`), scored with its true poses")
+      ->type_name("DIR")
+      ->required();
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of the matching (at least 1); the time is their "
+                     "median");
+  app.add_option("--radius", args->radius,
+                 "DAISY descriptor radius in pixels (0 = the paper's 15 px "
+                 "scaled to the image width)")
+      ->capture_default_str();
+  AddMatchingFlags(app, &args->options);
+  AddRefinementFlags(app, &args->options);
+  AddCrossViewFlags(app, &args->options);
+  bench::AddOffFlag(app, "--no-strict", &args->strict,
+                    "Score only the tolerant carving, not also the paper's "
+                    "strict one");
+  app.add_flag("--truth-check", args->truth_check,
+               "Also check the render itself: that the true depth maps agree "
+               "across views, and where single-pixel photo-consistency is "
+               "best along the true rays");
+  app.add_flag("--truth-only", args->truth_only,
+               "Run only those checks of the render, without matching");
+  app.add_option("--store", args->store_folder,
+                 "Store the per-view depths in DIR and reuse them while "
+                 "current (compare the cross-view filter and fusion without "
+                 "matching again)")
+      ->type_name("DIR");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Dense DAISY multi-view stereo on a synthetic specimen folder with its "
+      "true poses: accuracy, precision, completeness and F-score at tau = 1 "
+      "and 2 ground pixels, overall and per part, for tolerant and strict "
+      "carving; per-view depth errors per part; wall time (median of "
+      "--runs), per-stage times, peak memory and the core count.",
+      "daisy_mvs_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
+  const fs::path& folder = args.folder;
+  DaisyMvsOptions& options = args.options;
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
     // Default: the library scales the paper's R = 15 px (for 2736 px wide
     // images) to the views' width.
-    if (radius > 0) {
-      options.daisy.radius = radius;
+    if (args.radius > 0) {
+      options.daisy.radius = args.radius;
       options.auto_daisy_radius = false;
     }
     const TriangleMesh mesh = ReadPlyMesh(folder / "truth" / "mesh.ply");
     const double ground_px_mm =
         GroundPixelMm(ReadPosesJson(folder / "truth" / "poses.json"),
                       BoundingBoxCentre(mesh));
-    if (truth_only) {  // the render's own checks, without matching
+    if (args.truth_only) {  // the render's own checks, without matching
       const BoundingSphere sphere = SphereFromCameras(views, 0.25);
       TruthGeometryCheck(folder, views, sphere);
       TruthPixelCheck(folder, views, sphere);
@@ -377,10 +458,10 @@ int main(int argc, char** argv) {
     }
     std::vector<double> seconds;
     DaisyMvsResult tolerant;
-    const ViewDepthStore store(store_folder);
+    const ViewDepthStore store(args.store_folder);
     DaisyMvsRun run;
-    if (!store_folder.empty()) run.store = &store;
-    for (int r = 0; r < std::max(runs, 1); ++r) {
+    if (!args.store_folder.empty()) run.store = &store;
+    for (int r = 0; r < args.runs; ++r) {
       const auto start = std::chrono::steady_clock::now();
       tolerant = RunDaisyMvs(views, options, {}, run);
       seconds.push_back(std::chrono::duration<double>(
@@ -405,7 +486,7 @@ int main(int argc, char** argv) {
         ground_px_mm, seconds[seconds.size() / 2], seconds.size(), peak_gb);
     std::printf("%s", tolerant.summary.Report().c_str());
     PrintDepthErrors(folder, views, tolerant.depths);
-    if (truth_check) {
+    if (args.truth_check) {
       TruthGeometryCheck(folder, views, tolerant.summary.sphere);
       TruthPixelCheck(folder, views, tolerant.summary.sphere);
     }
@@ -413,7 +494,7 @@ int main(int argc, char** argv) {
                 "points", "acc(px)", "tau=1px P/C/F", "tau=2px P/C/F");
     PrintScores("tolerant", EvaluateCloud(tolerant.fused, mesh, metric_options),
                 ground_px_mm);
-    if (strict) {
+    if (args.strict) {
       DaisyMvsOptions strict_options = options;
       strict_options.allowed_mask_misses = 0;
       const PointCloud strict_cloud =

@@ -21,15 +21,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "colmap_bridge/dtu.h"
 #include "colmap_bridge/middlebury.h"
@@ -332,42 +334,74 @@ cv::Mat ThreeSides(const PointCloud& cloud, int panel) {
   return picture;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: dense_real_bench DATASETS [--only temple|dtu] "
-                 "[--stride N] [--runs R] [--dtu-scale S] [--min-texture STD] "
-                 "[--shading-sigma S] [--ncc-shading-sigma S] [--pictures "
-                 "DIR]\n");
-    return 2;
-  }
-  const fs::path datasets = argv[1];
-  std::string only;
-  int stride = 2, runs = 1;
+struct Args {
+  fs::path datasets;  // DATASETS: ../shared/datasets
+  std::string only;   // "temple" or "dtu"; empty: both
+  int stride = 2;
+  int runs = 1;  // the time is their median
   double dtu_scale = 0.5;
   double min_texture = -1;  // < 0: the library's default
   double shading_sigma = -1, ncc_shading_sigma = -1;  // likewise
-  fs::path pictures;
-  for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
-      only = argv[++i];
-    else if (!std::strcmp(argv[i], "--stride") && i + 1 < argc)
-      stride = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
-      runs = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--dtu-scale") && i + 1 < argc)
-      dtu_scale = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--min-texture") && i + 1 < argc)
-      min_texture = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--shading-sigma") && i + 1 < argc)
-      shading_sigma = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--ncc-shading-sigma") && i + 1 < argc)
-      ncc_shading_sigma = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--pictures") && i + 1 < argc)
-      pictures = argv[++i];
-  }
+  fs::path pictures;  // pictures of the clouds from three sides, or none
+};
+
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("DATASETS", args->datasets,
+                 "The shared datasets folder (middlebury/templeRing, "
+                 "dtu/...); nothing is measured when it is absent")
+      ->type_name("DIR")
+      ->required();
+  app.add_option("--only", args->only, "Match only this set (default: both)")
+      ->check(CLI::IsMember({"temple", "dtu"}));
+  app.add_option("--stride", args->stride, "Match every N-th pixel in x and y")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of the matching per set (at least 1); the time "
+                     "is their median");
+  app.add_option("--dtu-scale", args->dtu_scale,
+                 "DTU's images are scaled by this before matching")
+      ->capture_default_str();
+  app.add_option("--min-texture", args->min_texture,
+                 "Leave unmatched the pixels whose grey levels vary by less "
+                 "than this standard deviation (< 0: the library's default)")
+      ->capture_default_str();
+  app.add_option("--shading-sigma", args->shading_sigma,
+                 "Divide images by their blur of this sigma before the "
+                 "descriptors (< 0: the library's default)")
+      ->capture_default_str();
+  app.add_option("--ncc-shading-sigma", args->ncc_shading_sigma,
+                 "Likewise before the NCC refinement (< 0: the library's "
+                 "default)")
+      ->capture_default_str();
+  app.add_option("--pictures", args->pictures,
+                 "Write a picture of each cloud from three sides into DIR")
+      ->type_name("DIR");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "DAISY multi-view stereo on the real calibrated sets of the shared "
+      "datasets (Middlebury templeRing, DTU scan24), which have no true "
+      "surface: per set the fused points, the share of them inside the "
+      "object's box, completeness of the depth maps inside the masks, "
+      "cross-view depth agreement, time (median of --runs), peak memory and "
+      "a picture of the cloud from three sides.",
+      "dense_real_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
+  const fs::path& datasets = args.datasets;
+  const std::string& only = args.only;
+  const int stride = args.stride, runs = args.runs;
+  const double dtu_scale = args.dtu_scale, min_texture = args.min_texture;
+  const double shading_sigma = args.shading_sigma;
+  const double ncc_shading_sigma = args.ncc_shading_sigma;
+  const fs::path& pictures = args.pictures;
   std::error_code ec;
   if (!fs::is_directory(datasets, ec)) {
     std::printf("dense_real_bench: %s is not there; nothing measured\n",

@@ -18,13 +18,16 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/sequence_dataset.h"
-#include "core/error.h"
 #include "core/image_io.h"
 #include "sfm/feature_repeatability.h"
 #include "sfm/sequence_sfm.h"
@@ -83,30 +86,25 @@ struct SetRow {
   double reprojection_px = NAN, rotation_mean_deg = NAN, sequence_s = NAN;
 };
 
-Args ParseArgs(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> std::string {
-      Require<OptionError>(i + 1 < argc, k, " needs a value");
-      return argv[++i];
-    };
-    if (k == "--image")
-      a.image = next();
-    else if (k == "--sequence")
-      a.sequence = next();
-    else if (k == "--no-sequence")
-      a.run_sequence = false;
-    else if (k == "--max-features")
-      a.max_features = std::stoi(next());
-    else if (k == "--tolerance")
-      a.tolerance_px = std::stod(next());
-    else if (k == "--runs")
-      a.runs = std::stoi(next());
-    else
-      throw OptionError("feature_repeatability_bench: unknown argument " + k);
-  }
-  return a;
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("--image", args->image,
+                 "Image whose scaled, rotated and blurred copies are scored")
+      ->type_name("FILE")
+      ->capture_default_str();
+  app.add_option("--sequence", args->sequence,
+                 "Calibrated sequence run through `ento3d sfm`'s image-queue "
+                 "SfM with the given calibration")
+      ->type_name("DIR")
+      ->capture_default_str();
+  bench::AddOffFlag(app, "--no-sequence", &args->run_sequence,
+                    "Score the image only, without the sequence");
+  app.add_option("--max-features", args->max_features,
+                 "Most features per image")
+      ->capture_default_str();
+  app.add_option("--tolerance", args->tolerance_px,
+                 "A point is repeated within this many pixels")
+      ->capture_default_str();
+  bench::AddRunsFlag(app, &args->runs);
 }
 
 void ScoreImage(const cv::Mat& image, const FeatureSet& set, const Args& args,
@@ -174,8 +172,21 @@ void ScoreSequence(const bench::SequenceDataset& dataset, const FeatureSet& set,
 }  // namespace
 
 int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "The mobile-phone SfM paper's evaluation of feature sets in one table: "
+      "per detector (FAST, Shi-Tomasi, Hessian, SIFT, VLFeat SIFT), alone "
+      "and with HOG appended, the repeatability and matching score under "
+      "scale, rotation and blur of one image, and on a calibrated sequence "
+      "the registered images, 3D points, mean rotation error after Sim3 "
+      "alignment and the time. Without the datasets it says so and measures "
+      "nothing.",
+      "feature_repeatability_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
   try {
-    const Args args = ParseArgs(argc, argv);
     if (!fs::exists(args.image)) {
       std::printf("image %s absent (no datasets); nothing to measure\n",
                   args.image.c_str());

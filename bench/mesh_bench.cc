@@ -10,14 +10,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <exception>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "core/mesh_topology.h"
 #include "mesh/mesh_pipeline.h"
@@ -39,13 +42,37 @@ double EllipsoidDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& r) {
   return std::abs(g - 1.0) / gradient.norm();
 }
 
-}  // namespace
+// The arguments, all positional and optional, in this order.
+struct Args {
+  size_t points = 2000000;  // of the cloud, 1% of them outliers
+  int runs = 3;             // each stage's time is their median
+  int threads = 2;          // OpenMP threads
+  double voxel_mm = 0.05;   // the clean-up's voxel size
+};
 
-int main(int argc, char** argv) {
-  const size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 2000000;
-  const int runs = argc > 2 ? std::atoi(argv[2]) : 3;
-  const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
-  const double voxel = argc > 4 ? std::atof(argv[4]) : 0.05;
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("points", args->points,
+                 "Points of the cloud sampled from the ellipsoid (1% of them "
+                 "outliers)")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("runs", args->runs,
+                 "Runs of the pipeline (at least 1); times are their median")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("threads", args->threads, "Threads (OpenMP and clean-up)")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("voxel_mm", args->voxel_mm,
+                 "Voxel size of the clean-up's down-sampling, mm")
+      ->capture_default_str();
+}
+
+int Run(const Args& args) {
+  const size_t points = args.points;
+  const int runs = args.runs;
+  const int threads = args.threads;
+  const double voxel = args.voxel_mm;
   omp_set_num_threads(threads);
   const Eigen::Vector3d radii(5.0, 1.5, 1.25);
 
@@ -118,4 +145,27 @@ int main(int argc, char** argv) {
   std::printf("%-34s %12zu\n", "web GLB bytes", summary.web_bytes);
   std::filesystem::remove_all(out);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Time and accuracy of `ento3d mesh` (clean-up + Poisson + trim + "
+      "repair + export) on a cloud sampled from an insect-body-like "
+      "ellipsoid (10 x 3 x 2.5 mm) with noise and 1% outliers: the median of "
+      "several runs per stage, peak RSS, and area / volume / distance errors "
+      "against the analytic surface.",
+      "mesh_bench"};
+  ento3d::bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = ento3d::bench::Parse(app, argc, argv))
+    return *done;
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mesh_bench: %s\n", e.what());
+    return 1;
+  }
 }

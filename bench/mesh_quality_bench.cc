@@ -30,11 +30,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/mesh_quality_truth.h"
 #include "bench/mesh_raster.h"
@@ -66,8 +70,9 @@ struct Args {
   double close_fraction = MeshRepairOptions().close_max_hole_fraction;
   std::vector<std::string> inputs = {"true-depth", "densify"};
   double noise_px = 0.0;
-  fs::path out;
-  std::vector<std::string> score;  // meshes to score as they are
+  fs::path out;                      // default FOLDER/mesh_quality
+  std::vector<std::string> score;    // meshes to score as they are
+  std::vector<std::string> picture;  // --picture MESH.ply... OUT.png
 };
 
 std::vector<std::string> Split(const std::string& text) {
@@ -78,58 +83,98 @@ std::vector<std::string> Split(const std::string& text) {
   return parts;
 }
 
-Args ParseArgs(int argc, char** argv) {
-  Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    auto value = [&]() -> std::string {
-      Require<OptionError>(i + 1 < argc, key, ": needs a value");
-      return argv[++i];
-    };
-    if (key == "--points")
-      args.points = std::stoul(value());
-    else if (key == "--runs")
-      args.runs = std::stoi(value());
-    else if (key == "--threads")
-      args.threads = std::stoi(value());
-    else if (key == "--methods")
-      args.methods = Split(value());
-    else if (key == "--tau-px")
-      args.tau_px = std::stod(value());
-    else if (key == "--voxel-px")
-      args.voxel_px = std::stod(value());
-    else if (key == "--inputs")
-      args.inputs = Split(value());
-    else if (key == "--outlier-local")
-      args.outlier_local = std::stod(value());
-    else if (key == "--af-stop-after")
-      args.af_stop_after = std::stoi(value());
-    else if (key == "--close-fraction")
-      args.close_fraction = std::stod(value());
-    else if (key == "--smooth-k")
-      args.smooth_k = std::stoi(value());
-    else if (key == "--smooth-robust")
-      args.smooth_robust = std::stoi(value());
-    else if (key == "--mesh-smooth")
-      args.mesh_smooth = std::stoi(value());
-    else if (key == "--noise-px")
-      args.noise_px = std::stod(value());
-    else if (key == "--score")
-      args.score = Split(value());
-    else if (key == "--out")
-      args.out = value();
-    else if (args.folder.empty() && key.rfind("--", 0) != 0)
-      args.folder = key;
-    else
-      throw OptionError(StrCat("unknown argument '", key, "'"));
-  }
-  Require<OptionError>(!args.folder.empty(),
-                       "usage: mesh_quality_bench FOLDER [options] (FOLDER "
-                       "from `ento3d synth --out FOLDER`)");
-  Require<OptionError>(args.runs >= 1 && args.threads >= 1,
-                       "--runs and --threads must be >= 1");
-  if (args.out.empty()) args.out = args.folder / "mesh_quality";
-  return args;
+// A flag whose value is a comma-separated list, stored into *list.
+CLI::Option* AddListFlag(CLI::App& app, const std::string& name,
+                         std::vector<std::string>* list,
+                         const std::string& help) {
+  std::string current;
+  for (const std::string& item : *list)
+    current += (current.empty() ? "" : ",") + item;
+  return app
+      .add_option_function<std::string>(
+          name, [list](const std::string& text) { *list = Split(text); }, help)
+      ->type_name("A,B,...")
+      ->default_str(current);
+}
+
+// The mesh pipeline's options that the bench varies.
+void AddMeshFlags(CLI::App& app, Args* args) {
+  app.add_option("--voxel-px", args->voxel_px,
+                 "Clean-up voxel size, ground pixels")
+      ->capture_default_str();
+  app.add_option("--smooth-k", args->smooth_k,
+                 "Jet smoothing of the clean-up: neighbours of each point's "
+                 "quadric (0 = off)")
+      ->capture_default_str();
+  app.add_option("--smooth-robust", args->smooth_robust,
+                 "Robust refits of each jet (0 = plain least squares)")
+      ->capture_default_str();
+  app.add_option("--mesh-smooth", args->mesh_smooth,
+                 "Mesh smoothing: pairs of lambda / mu steps (0 = off)")
+      ->capture_default_str();
+  app.add_option("--outlier-local", args->outlier_local,
+                 "A statistical outlier is kept when its mean distance is at "
+                 "most this multiple of its neighbours' median (0 = the "
+                 "global test alone)")
+      ->capture_default_str();
+  app.add_option("--af-stop-after", args->af_stop_after,
+                 "Advancing front: stop seeding after this many small "
+                 "components in a row (0 = seed until no triangle is left)")
+      ->capture_default_str();
+  app.add_option("--close-fraction", args->close_fraction,
+                 "Repair: close holes up to this fraction of the mesh's "
+                 "bounding-box diagonal (0: leave the mesh open)")
+      ->capture_default_str();
+}
+
+void AddFlags(CLI::App& app, Args* args) {
+  CLI::Option* folder =
+      app.add_option("FOLDER", args->folder,
+                     "Synthetic specimen folder from `ento3d synth --out "
+                     "FOLDER` (60 views; --width 1600 --height 1200 for "
+                     "the full-size run)")
+          ->type_name("DIR");
+  app.add_option("--points", args->points,
+                 "Points of the cloud from the true depth maps")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of each method (at least 1); times are their "
+                     "median");
+  app.add_option("--threads", args->threads, "OpenMP threads (at least 1)")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  AddListFlag(app, "--methods", &args->methods,
+              "Surface methods, comma-separated (poisson, advancing-front, "
+              "...)");
+  app.add_option("--tau-px", args->tau_px,
+                 "Completeness and precision tolerance tau, ground pixels")
+      ->capture_default_str();
+  AddMeshFlags(app, args);
+  AddListFlag(app, "--inputs", &args->inputs,
+              "Input clouds, comma-separated: true-depth (the true depth maps "
+              "back-projected) and densify (FOLDER/dense/fused.ply, when it "
+              "exists)");
+  app.add_option("--noise-px", args->noise_px,
+                 "Noise added to the true-depth cloud, ground pixels")
+      ->capture_default_str();
+  app.add_option("--out", args->out,
+                 "Output folder (default FOLDER/mesh_quality)")
+      ->type_name("DIR");
+  AddListFlag(app, "--score", &args->score,
+              "Meshes made elsewhere, comma-separated: scored as they are, "
+              "no timing");
+  app.add_option("--picture", args->picture,
+                 "MESH.ply... OUT.png: pictures only, the meshes side by "
+                 "side (real data, no truth to compare with)")
+      ->type_name("FILE")
+      ->expected(2, CLI::detail::expected_max_vector_size)
+      ->excludes(folder);
+  app.callback([args] {
+    if (args->folder.empty() && args->picture.empty())
+      throw CLI::ValidationError("FOLDER",
+                                 "required (from `ento3d synth --out FOLDER`)");
+  });
 }
 
 // Peak resident memory since the last reset, MB (VmHWM); the reset lets
@@ -363,13 +408,13 @@ void WritePicture(const std::string& input, const std::vector<Result>& results,
 
 // `--picture MESH.ply... OUT.png`: the meshes side by side (real data, no
 // truth to compare with).
-int PictureOnly(int argc, char** argv) {
+int PictureOnly(const std::vector<std::string>& files) {
   std::vector<TriangleMesh> meshes;
   std::vector<std::string> titles;
   Eigen::AlignedBox3f box;
-  for (int i = 2; i + 1 < argc; ++i) {
-    meshes.push_back(ReadPlyMesh(argv[i]));
-    titles.push_back(fs::path(argv[i]).parent_path().filename().string());
+  for (size_t i = 0; i + 1 < files.size(); ++i) {
+    meshes.push_back(ReadPlyMesh(files[i]));
+    titles.push_back(fs::path(files[i]).parent_path().filename().string());
     for (const Eigen::Vector3f& v : meshes.back().vertices) box.extend(v);
   }
   Require<OptionError>(!meshes.empty(), "--picture MESH.ply... OUT.png");
@@ -378,17 +423,29 @@ int PictureOnly(int argc, char** argv) {
   RasterCamera camera;
   camera.centre = box.center();
   camera.radius_mm = 0.6f * box.sizes().maxCoeff();
-  WriteImage(argv[argc - 1], RenderComparison(titles, pointers, camera,
-                                              {{-60.0, 25.0}, {30.0, 60.0}}));
-  std::printf("picture: %s\n", argv[argc - 1]);
+  WriteImage(files.back(), RenderComparison(titles, pointers, camera,
+                                            {{-60.0, 25.0}, {30.0, 60.0}}));
+  std::printf("picture: %s\n", files.back().c_str());
   return 0;
 }
 
 int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "`ento3d mesh` scored against a synthetic specimen's true surface: for "
+      "each input cloud and surface method the whole mesh pipeline, with "
+      "chamfer and Hausdorff distances, normal consistency, per-part "
+      "completeness / precision / area ratio at tau, area and volume "
+      "against the truth, watertightness, median time and peak memory, and "
+      "a picture of each mesh beside the true one (OUT/compare_INPUT.png).",
+      "mesh_quality_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
+  if (args.out.empty()) args.out = args.folder / "mesh_quality";
   try {
-    if (argc > 2 && std::string(argv[1]) == "--picture")
-      return PictureOnly(argc, argv);
-    const Args args = ParseArgs(argc, argv);
+    if (!args.picture.empty()) return PictureOnly(args.picture);
     omp_set_num_threads(args.threads);
     fs::create_directories(args.out);
     const TruthSurface truth = LoadTruthSurface(args.folder, 1000.0);

@@ -10,16 +10,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <exception>
 #include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "synth/cloud_metrics.h"
 #include "synth/mesh_distance.h"
@@ -103,6 +105,19 @@ ento3d::PointCloud MakeCloud(const TriangleMesh& mesh, long points) {
   return cloud;
 }
 
+struct Args {
+  long num_points = 2'000'000;  // of the noisy cloud sampled from the mesh
+  int runs = 3;                 // each stage's time is their median
+};
+
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("--points", args->num_points,
+                 "Points of the noisy cloud sampled from the true mesh")
+      ->check(ento3d::bench::AtLeast(1))
+      ->capture_default_str();
+  ento3d::bench::AddRunsFlag(app, &args->runs);
+}
+
 double Seconds(const std::function<void()>& run) {
   const auto start = std::chrono::steady_clock::now();
   run();
@@ -110,16 +125,9 @@ double Seconds(const std::function<void()>& run) {
       .count();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  long num_points = 2'000'000;
-  int runs = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--points")) num_points = std::atol(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--runs"))
-      runs = std::max(1, std::atoi(argv[i + 1]));
-  }
+int Run(const Args& args) {
+  const long num_points = args.num_points;
+  const int runs = args.runs;
   const TriangleMesh mesh = MakeSpecimen();
   const ento3d::PointCloud cloud = MakeCloud(mesh, num_points);
   ento3d::CloudMetricsOptions options;
@@ -165,4 +173,25 @@ int main(int argc, char** argv) {
   std::printf("  check: accuracy median %.4f mm, F@0.05 %.3f\n",
               all.accuracy.median, all.scores[1].fscore);
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Times the cloud-vs-true-mesh evaluation (synth/cloud_metrics.h) on a "
+      "specimen-sized scene: a ~200k-triangle mesh and a noisy cloud sampled "
+      "from it. Prints the median of several runs per stage, the peak RSS "
+      "and the core count.",
+      "metrics_bench"};
+  ento3d::bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = ento3d::bench::Parse(app, argc, argv))
+    return *done;
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "metrics_bench: %s\n", e.what());
+    return 1;
+  }
 }

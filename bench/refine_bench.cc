@@ -19,13 +19,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/pose_bench_row.h"
 #include "colmap_bridge/colmap_refinement.h"
@@ -48,51 +51,61 @@ using ento3d::bench::SecondsSince;
 namespace fs = std::filesystem;
 using namespace ento3d;
 
-int main(int argc, char** argv) {
-  int width = 640, tilts = 3, pans = 20, runs = 1;
-  std::string folder_arg;
+namespace {
+
+struct Args {
+  int width = 640;           // of the rendered views; their height is 3/4 of it
+  int tilts = 3, pans = 20;  // the rendered view grid, TxP
+  std::string folder;        // a rendered synth folder instead of a new render
+  int runs = 1;              // each variant's time is their median
   bool skip_mapper = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--width") {
-      width = std::stoi(next());
-    } else if (a == "--views") {
-      const std::string v = next();
-      if (std::sscanf(v.c_str(), "%dx%d", &tilts, &pans) != 2) {
-        std::fprintf(stderr, "--views %s: use TxP, e.g. 3x20\n", v.c_str());
-        return 2;
-      }
-    } else if (a == "--folder") {
-      folder_arg = next();
-    } else if (a == "--runs") {
-      runs = std::max(1, std::stoi(next()));
-    } else if (a == "--skip-mapper") {
-      skip_mapper = true;
-    } else {
-      std::fprintf(stderr,
-                   "usage: refine_bench [--width W (640; height 3/4 of it)] "
-                   "[--views TxP (3x20)] [--folder DIR (a rendered synth "
-                   "folder)] [--runs R] [--skip-mapper]\n");
-      return 2;
-    }
-  }
+};
+
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("--width", args->width,
+                 "Width W of the rendered views (height 3/4 of it)")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  bench::AddViewsFlag(app, &args->tilts, &args->pans,
+                      "Rendered view grid: T tilts x P pans");
+  app.add_option("--folder", args->folder,
+                 "A rendered synth folder to use instead of rendering one "
+                 "into the temporary folder")
+      ->type_name("DIR");
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of each variant (at least 1); times are their "
+                     "median");
+  app.add_flag("--skip-mapper", args->skip_mapper,
+               "Leave out the colmap mapper from scratch");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Pose refinement from the rig's nominal priors on a synthetic specimen "
+      "rendered with a perturbed rig (or on a folder given with --folder): "
+      "the nominal priors, colmap (1 and 3 rounds, mapper from scratch) and "
+      "sfm's rig-model and pose-prior adjustments, all from the same "
+      "features and matches, scored against truth/poses.json after a "
+      "similarity alignment; with the recovered rig parameters, the median "
+      "time of each variant, the peak memory and the core count.",
+      "refine_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
   try {
-    fs::path folder = folder_arg;
+    fs::path folder = args.folder;
     if (folder.empty()) {
       folder = fs::temp_directory_path() /
-               ("ento3d_refine_bench_" + std::to_string(width));
+               ("ento3d_refine_bench_" + std::to_string(args.width));
       SynthOptions synth;
-      synth.rig.width = width;
-      synth.rig.height = width * 3 / 4;
-      synth.rig.tilt_count = tilts;
-      synth.rig.pan_count = pans;
+      synth.rig.width = args.width;
+      synth.rig.height = args.width * 3 / 4;
+      synth.rig.tilt_count = args.tilts;
+      synth.rig.pan_count = args.pans;
       synth.rig.slices = 1;
       synth.perturb = 1.0;
       synth.with_masks = true;
@@ -123,7 +136,7 @@ int main(int argc, char** argv) {
                        const std::string& adjust) {
       PoseRow row;
       row.name = name;
-      for (int run = 0; run < runs; ++run) {
+      for (int run = 0; run < args.runs; ++run) {
         double solve = 0;
         ReconstructionAdjuster adjuster;
         std::shared_ptr<RigRefinementRounds> rig_rounds;
@@ -174,7 +187,7 @@ int main(int argc, char** argv) {
     naive.first_round_max_error_px = 0;
     variant("colmap-1", naive, "");
     variant("colmap-3", unguarded, "");
-    if (!skip_mapper) {
+    if (!args.skip_mapper) {
       PoseRow row;
       row.name = "mapper";
       try {

@@ -21,11 +21,15 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/pose_bench_row.h"
 #include "colmap_bridge/colmap_refinement.h"
@@ -91,50 +95,65 @@ Reconstruction Perturb(const Reconstruction& given, double rotation_deg,
   return perturbed;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Args {
   fs::path dataset =
       fs::path(ENTO3D_DATASETS_DIR) / "middlebury" / "templeRing";
   fs::path work = fs::temp_directory_path() / "refine_temple_bench";
-  int runs = 1;
-  double rotation_deg = 1.0, shift_percent = 1.0;
-  unsigned seed = 7;
+  int runs = 1;                // each variant's time is their median
+  double rotation_deg = 1.0;   // each pose turned by this, random axis
+  double shift_percent = 1.0;  // each centre moved by this % of its distance
+  unsigned seed = 7;           // of the random axes and directions
   bool skip_mapper = false, reuse_matches = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "refine_temple_bench: %s needs a value\n",
-                     a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--dataset")
-      dataset = next();
-    else if (a == "--work")
-      work = next();
-    else if (a == "--runs")
-      runs = std::max(1, std::stoi(next()));
-    else if (a == "--rotation-deg")
-      rotation_deg = std::stod(next());
-    else if (a == "--shift-percent")
-      shift_percent = std::stod(next());
-    else if (a == "--seed")
-      seed = static_cast<unsigned>(std::stoul(next()));
-    else if (a == "--skip-mapper")
-      skip_mapper = true;
-    else if (a == "--reuse-matches")
-      reuse_matches = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: refine_temple_bench [--dataset DIR] [--work DIR] "
-                   "[--runs R] [--rotation-deg D] [--shift-percent P] "
-                   "[--seed S] [--skip-mapper] [--reuse-matches]\n");
-      return 2;
-    }
-  }
+};
+
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("--dataset", args->dataset,
+                 "Middlebury templeRing folder (with templeR_par.txt)")
+      ->type_name("DIR")
+      ->capture_default_str();
+  app.add_option("--work", args->work,
+                 "Rig-less folder written here: images/ linked, the "
+                 "perturbed priors in sparse/")
+      ->type_name("DIR")
+      ->capture_default_str();
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of each variant (at least 1); times are their "
+                     "median");
+  app.add_option("--rotation-deg", args->rotation_deg,
+                 "Each given pose is turned by this many degrees about a "
+                 "random axis")
+      ->capture_default_str();
+  app.add_option("--shift-percent", args->shift_percent,
+                 "Each camera centre is moved by this percentage of its "
+                 "distance to the object, in a random direction")
+      ->capture_default_str();
+  app.add_option("--seed", args->seed, "Seed of the random axes and directions")
+      ->capture_default_str();
+  app.add_flag("--skip-mapper", args->skip_mapper,
+               "Leave out the colmap mapper from scratch");
+  app.add_flag("--reuse-matches", args->reuse_matches,
+               "Reuse the features and matches of an earlier run in --work");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Refinement of given poses without a rig, on Middlebury templeRing: "
+      "the calibration is perturbed by a fixed rotation and centre shift in "
+      "random directions (fixed seed) and written as the priors of a "
+      "rig-less folder; then colmap (1 and 3 rounds, fixed focal, mapper) "
+      "and sfm's pose-prior adjustment, from the same features and matches, "
+      "are scored against the given poses after a Sim3 alignment, with the "
+      "median time of each variant, the peak memory and the core count.",
+      "refine_temple_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
+  const fs::path& dataset = args.dataset;
+  const fs::path& work = args.work;
   const fs::path par = dataset / "templeR_par.txt";
   std::error_code ec;
   if (!fs::is_regular_file(par, ec)) {
@@ -153,8 +172,8 @@ int main(int argc, char** argv) {
     for (const auto& [id, image] : given.images())
       distance += (image.ProjectionCentre() - focus).norm();
     distance /= given.images().size();
-    const Reconstruction priors =
-        Perturb(given, rotation_deg, shift_percent / 100.0, focus, seed);
+    const Reconstruction priors = Perturb(
+        given, args.rotation_deg, args.shift_percent / 100.0, focus, args.seed);
 
     // A rig-less folder: images/ linked, the perturbed priors in sparse/.
     fs::create_directories(work / "images");
@@ -167,7 +186,7 @@ int main(int argc, char** argv) {
     WriteModel(work / "sparse", priors, ModelFormat::kBinary);
 
     ColmapRefineOptions base;
-    base.reuse_matches = reuse_matches;
+    base.reuse_matches = args.reuse_matches;
     ColmapRefineSummary matching;
     const double cpu0 = CpuSeconds(RUSAGE_CHILDREN);
     auto start = Clock::now();
@@ -187,7 +206,7 @@ int main(int argc, char** argv) {
       PoseRow row;
       row.name = name;
       try {
-        for (int run = 0; run < runs; ++run) {
+        for (int run = 0; run < args.runs; ++run) {
           ReconstructionAdjuster adjuster;
           if (pose_prior) {
             adjuster = [&](int, Reconstruction* r) {
@@ -225,13 +244,13 @@ int main(int argc, char** argv) {
     variant("colmap-3 fixed focal", fixed_focal, false);
     variant("prior", base, true);
     ColmapRefineOptions loose = base;  // sigma of the perturbation's size
-    loose.uncertainty.position_mm = shift_percent / 100.0 * distance;
+    loose.uncertainty.position_mm = args.shift_percent / 100.0 * distance;
     variant("prior, centre sigma = shift", loose, true);
-    if (!skip_mapper) {
+    if (!args.skip_mapper) {
       PoseRow row;
       row.name = "mapper";
       try {
-        for (int run = 0; run < runs; ++run) {
+        for (int run = 0; run < args.runs; ++run) {
           ColmapRefineSummary s;
           const auto t0 = Clock::now();
           const Reconstruction mapped = MapWithoutPriors(work, base, &s);
@@ -251,16 +270,17 @@ int main(int argc, char** argv) {
         "and %.2f %% of the camera distance (%.1f mm mean), seed %u; %u "
         "cores; features + matching %.1f s wall, %.1f s CPU (%zu of %zu "
         "pairs verified, median %ld inliers per view)\n",
-        dataset.string().c_str(), given.images().size(), rotation_deg,
-        shift_percent, distance, seed, std::thread::hardware_concurrency(),
-        matching_seconds, matching_cpu, matching.verified_pairs,
-        matching.listed_pairs, matching.median_view_inliers);
+        dataset.string().c_str(), given.images().size(), args.rotation_deg,
+        args.shift_percent, distance, args.seed,
+        std::thread::hardware_concurrency(), matching_seconds, matching_cpu,
+        matching.verified_pairs, matching.listed_pairs,
+        matching.median_view_inliers);
     std::printf(
         "| variant | views | rot mean (deg) | rot max | centre mean (mm) | "
         "centre max (mm) | centre mean (%% dist) | centre max (%% dist) | "
         "reproj (px) | points | time (s, median of %d) |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n",
-        runs);
+        args.runs);
     for (const PoseRow& r : rows) {
       std::printf(
           "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu "
@@ -274,7 +294,7 @@ int main(int argc, char** argv) {
         "peak memory %.0f MiB (largest of this process and colmap's); "
         "colmap CPU %.1f s in all\n",
         PeakRssMiB(true), CpuSeconds(RUSAGE_CHILDREN));
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "refine_temple_bench: %s\n", e.what());
     return 1;
   }

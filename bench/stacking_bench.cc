@@ -35,15 +35,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <omp.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -73,7 +77,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Args {
   std::string folder, render;
-  std::string views = "1x3";
+  int tilts = 1, pans = 3;                              // --views TxP
   int width = 640, height = 480, slices = 0, runs = 3;  // synth defaults
   double step_mm = 0;  // rail step; 0: synth's default (1 mm)
   // Edge samples per pixel side of the rendered scene. 8, not synth's 3:
@@ -102,90 +106,150 @@ struct Args {
   bool mask_with_focus = true;
 };
 
-Args ParseArgs(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> std::string {
-      Require<OptionError>(i + 1 < argc, k, " needs a value");
-      return argv[++i];
-    };
-    if (k == "--folder")
-      a.folder = next();
-    else if (k == "--render")
-      a.render = next();
-    else if (k == "--views")
-      a.views = next();
-    else if (k == "--width")
-      a.width = std::stoi(next());
-    else if (k == "--height")
-      a.height = std::stoi(next());
-    else if (k == "--slices")
-      a.slices = std::stoi(next());
-    else if (k == "--step")
-      a.step_mm = std::stod(next());
-    else if (k == "--seed")
-      a.seed = static_cast<uint32_t>(std::stoul(next()));
-    else if (k == "--supersampling")
-      a.supersampling = std::stoi(next());
-    else if (k == "--runs")
-      a.runs = std::stoi(next());
-    else if (k == "--align") {
-      a.align = next();
-      Require<OptionError>(
-          a.align == "rail" || a.align == "rail-ecc" || a.align == "ecc",
-          "--align ", a.align, ": use rail, rail-ecc or ecc");
-    } else if (k == "--no-enfuse")
-      a.enfuse = false;
-    else if (k == "--no-speed")
-      a.speed = false;
-    else if (k == "--speed-only")
-      a.quality = false;
-    else if (k == "--dump")
-      a.dump = next();
-    else if (k == "--stack-only")
-      a.stack_only = next();
-    else if (k == "--gain") {
-      const std::string g = next();
-      Require<OptionError>(g == "none" || g == "global" || g == "smooth",
-                           "--gain ", g, ": use none, global or smooth");
-      a.stack.gain = g == "none"     ? GainModel::kNone
-                     : g == "global" ? GainModel::kGlobal
-                                     : GainModel::kSmooth;
-    } else if (k == "--median")
-      a.stack.fusion.median_size = std::stoi(next());
-    else if (k == "--slice-sigma")
-      a.stack.fusion.slice_sigma = std::stod(next());
-    else if (k == "--presmooth")
-      a.stack.fusion.focus.presmooth_sigma = std::stod(next());
-    else if (k == "--window-sigma")
-      a.stack.fusion.focus.window_sigma = std::stod(next());
-    else if (k == "--levels")
-      a.stack.fusion.max_levels = std::stoi(next());
-    else if (k == "--halo-distance")
-      a.stack.fusion.background_distance = std::stod(next());
-    else if (k == "--mask-without-focus")
-      a.mask_with_focus = false;
-    else if (k == "--real")
-      a.real = next();
-    else if (k == "--keep-ratio")
-      a.mask.outline_keep_ratio = std::stod(next());
-    else if (k == "--trim-radius")
-      a.mask.outline_trim_radius = std::stoi(next());
-    else if (k == "--haze-reach")
-      a.mask.haze_reach_px = std::stoi(next());
-    else if (k == "--haze-span")
-      a.mask.haze_min_depth_span = std::stod(next());
-    else if (k == "--haze-ratio")
-      a.mask.haze_keep_ratio = std::stod(next());
-    else if (k == "--trim-passes")
-      a.mask.outline_trim_passes = std::stoi(next());
-    else if (k == "--clean-distance")
-      a.mask.clean_background_distance = std::stod(next());
-    else
-      throw OptionError("stacking_bench: unknown argument " + k);
-  }
-  return a;
+// The rendered scene, when no --folder is given.
+void AddSceneFlags(CLI::App& app, Args* args) {
+  app.add_option("--folder", args->folder,
+                 "A rendered synthetic specimen folder to score instead of "
+                 "rendering one")
+      ->type_name("DIR");
+  app.add_option("--render", args->render,
+                 "Render the scene into DIR (default: a temporary folder)")
+      ->type_name("DIR");
+  bench::AddViewsFlag(app, &args->tilts, &args->pans,
+                      "Rendered view grid: T tilts x P pans");
+  app.add_option("--width", args->width, "Rendered image width")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("--height", args->height, "Rendered image height")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+  app.add_option("--slices", args->slices,
+                 "Focus slices per view (0: synth's default sweep)")
+      ->capture_default_str();
+  app.add_option("--step", args->step_mm,
+                 "Rail step in mm (0: synth's default, 1 mm)")
+      ->type_name("MM")
+      ->capture_default_str();
+  app.add_option("--supersampling", args->supersampling,
+                 "Edge samples per pixel side of the rendered scene")
+      ->capture_default_str();
+  app.add_option("--seed", args->seed, "Seed of the rendered specimen")
+      ->capture_default_str();
+}
+
+// What is measured, and where the pictures go.
+void AddRunFlags(CLI::App& app, Args* args) {
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of each speed measurement (at least 1); times are "
+                     "their median");
+  app.add_option("--align", args->align,
+                 "Alignment: rail (the rail geometry of acquisition.json / "
+                 "rig.yaml), rail-ecc (refined by chained ECC) or ecc (ECC "
+                 "from identity)")
+      ->check(CLI::IsMember({"rail", "rail-ecc", "ecc"}))
+      ->capture_default_str();
+  bench::AddOffFlag(app, "--no-enfuse", &args->enfuse,
+                    "Leave out hugin's align_image_stack + enfuse");
+  bench::AddOffFlag(app, "--no-speed", &args->speed,
+                    "Leave out the speed table");
+  bench::AddOffFlag(app, "--speed-only", &args->quality,
+                    "Only the speed table, not the quality table");
+  app.add_option("--dump", args->dump,
+                 "Write each view's fused image, the oracle's, and its mask "
+                 "errors (red: false specimen, blue: missed) into DIR")
+      ->type_name("DIR");
+  app.add_option("--real", args->real,
+                 "Masks on real photographs of the DATASETS folder: DTU "
+                 "scan24 against its shipped masks (IoU per view and "
+                 "pooled), Middlebury rings as contact sheets of overlays "
+                 "(into --dump)")
+      ->type_name("DATASETS");
+  bench::AddOffFlag(app, "--mask-without-focus", &args->mask_with_focus,
+                    "Masks from the fused image alone, as `ento3d mask "
+                    "--no-focus` does");
+  app.add_option("--stack-only", args->stack_only,
+                 "Internal: stack the one view in SLICE_DIR (for its peak "
+                 "memory)")
+      ->type_name("SLICE_DIR");
+}
+
+// --gain NAME: the stacking's gain model.
+void AddGainFlag(CLI::App& app, GainModel* gain) {
+  static const std::map<std::string, GainModel> kModels = {
+      {"none", GainModel::kNone},
+      {"global", GainModel::kGlobal},
+      {"smooth", GainModel::kSmooth}};
+  std::string current;
+  for (const auto& [name, model] : kModels)
+    if (model == *gain) current = name;
+  app.add_option_function<std::string>(
+         "--gain",
+         [gain](const std::string& name) { *gain = kModels.at(name); },
+         "Gain model of the slices: none, global or smooth")
+      ->check(CLI::IsMember({"none", "global", "smooth"}))
+      ->default_str(current);
+}
+
+// The stacking options of `ento3d stack`, to compare settings.
+void AddStackFlags(CLI::App& app, StackViewOptions* stack) {
+  AddGainFlag(app, &stack->gain);
+  FusionOptions& fusion = stack->fusion;
+  app.add_option("--median", fusion.median_size,
+                 "Side N of the median filter of the best-slice index (odd; "
+                 "1 off)")
+      ->capture_default_str();
+  app.add_option("--slice-sigma", fusion.slice_sigma,
+                 "Width S of the blend around the chosen slice, in slices")
+      ->capture_default_str();
+  app.add_option("--presmooth", fusion.focus.presmooth_sigma,
+                 "Focus measure's pre-smoothing sigma, pixels")
+      ->capture_default_str();
+  app.add_option("--window-sigma", fusion.focus.window_sigma,
+                 "Focus measure's window sigma, pixels")
+      ->capture_default_str();
+  app.add_option("--levels", fusion.max_levels,
+                 "Most pyramid levels L of the blend")
+      ->capture_default_str();
+  app.add_option("--halo-distance", fusion.background_distance,
+                 "Halo suppression: grey levels D from the background model "
+                 "(0 = off)")
+      ->capture_default_str();
+}
+
+// The masking options of `ento3d mask`.
+void AddMaskFlags(CLI::App& app, MaskOptions* mask) {
+  app.add_option("--keep-ratio", mask->outline_keep_ratio,
+                 "An outline pixel stays when its evidence is at least this "
+                 "share of the strongest within --trim-radius")
+      ->capture_default_str();
+  app.add_option("--trim-radius", mask->outline_trim_radius,
+                 "Outline trimming radius, pixels (1: neighbours only)")
+      ->capture_default_str();
+  app.add_option("--trim-passes", mask->outline_trim_passes,
+                 "Most outline trimming passes (0: no trimming)")
+      ->capture_default_str();
+  app.add_option("--clean-distance", mask->clean_background_distance,
+                 "A pixel some slice shows within this RMS distance D of "
+                 "the background is background (0: off)")
+      ->capture_default_str();
+  app.add_option("--haze-reach", mask->haze_reach_px,
+                 "Defocus haze between parts: reach, pixels (0: off)")
+      ->capture_default_str();
+  app.add_option("--haze-ratio", mask->haze_keep_ratio,
+                 "A mask pixel under this share of the strongest within the "
+                 "reach is haze")
+      ->capture_default_str();
+  app.add_option("--haze-span", mask->haze_min_depth_span,
+                 "... where the pixels that outshine it lie this many "
+                 "SLICES or more apart")
+      ->capture_default_str();
+}
+
+void AddFlags(CLI::App& app, Args* args) {
+  AddSceneFlags(app, args);
+  AddRunFlags(app, args);
+  AddStackFlags(app, &args->stack);
+  AddMaskFlags(app, &args->mask);
 }
 
 // The slice files raw/NAME_s00.png, _s01, ... of one view.
@@ -758,8 +822,21 @@ void SpeedTable(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Scores `ento3d stack` and `ento3d mask` on synthetic specimens: PSNR "
+      "and SSIM of the fused views against the true all-in-focus images "
+      "next to hugin's align_image_stack + enfuse, the speed in input "
+      "megapixels per second at 2736x1824 with 10 slices and the peak "
+      "memory of one view, and the masks' IoU and thin-part recall against "
+      "the true masks and labels (or, with --real, masks on real "
+      "photographs).",
+      "stacking_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
   try {
-    const Args args = ParseArgs(argc, argv);
     if (!args.stack_only.empty()) return StackOnly(args.stack_only);
     if (!args.real.empty()) {
       RealMaskTable(args);
@@ -772,9 +849,8 @@ int main(int argc, char** argv) {
                      ? fs::temp_directory_path() / "stacking_bench_scene"
                      : fs::path(args.render);
         SynthOptions o;
-        const size_t x = args.views.find('x');
-        o.rig.tilt_count = std::stoi(args.views.substr(0, x));
-        o.rig.pan_count = std::stoi(args.views.substr(x + 1));
+        o.rig.tilt_count = args.tilts;
+        o.rig.pan_count = args.pans;
         o.rig.width = args.width;
         o.rig.height = args.height;
         o.rig.slices = args.slices;
@@ -783,8 +859,9 @@ int main(int argc, char** argv) {
         o.render.supersampling = args.supersampling;
         o.seed = args.seed;
         std::printf(
-            "rendering %s (%s views, %dx%d, %d slices, %dx%d edge samples)\n",
-            folder.c_str(), args.views.c_str(), args.width, args.height,
+            "rendering %s (%dx%d views, %dx%d, %d slices, %dx%d edge "
+            "samples)\n",
+            folder.c_str(), args.tilts, args.pans, args.width, args.height,
             args.slices, args.supersampling, args.supersampling);
         WriteSyntheticSpecimen(o, folder);
       }

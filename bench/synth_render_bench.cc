@@ -10,14 +10,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "core/rig_model.h"
 #include "synth/focus_sweep.h"
@@ -105,10 +109,19 @@ long RenderSharp(const SpecimenRenderer& renderer, const RigModel& rig,
   return rays;
 }
 
-}  // namespace
+struct Args {
+  int runs = 3;  // per row (positional RUNS); each row's time is their median
+};
 
-int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+void AddFlags(CLI::App& app, Args* args) {
+  app.add_option("runs", args->runs,
+                 "Runs per row (at least 1); each row's time is their median")
+      ->check(bench::AtLeast(1))
+      ->capture_default_str();
+}
+
+int Run(const Args& args) {
+  const int runs = args.runs;
   std::printf("synth_render_bench: %u hardware threads, %d runs per row\n",
               std::thread::hardware_concurrency(), runs);
   std::printf("%-48s %5s %10s %10s %10s %9s %9s\n", "case", "runs", "median_s",
@@ -162,4 +175,26 @@ int main(int argc, char** argv) {
         });
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "Times the synthetic specimen renderer: the 60-view reference protocol "
+      "at 640x480 all-in-focus and with the default focus sweep, and two "
+      "views at the reference camera's 2736x1824 (no files). Prints the "
+      "median of several runs per row, peak memory and the core count.",
+      "synth_render_bench"};
+  ento3d::bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = ento3d::bench::Parse(app, argc, argv))
+    return *done;
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "synth_render_bench: %s\n", e.what());
+    return 1;
+  }
 }

@@ -38,10 +38,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/sequence_dataset.h"
 #include "colmap_bridge/model_io.h"
@@ -102,6 +106,159 @@ struct Args {
   double verify_error = -1;     // verify.max_error_px (< 0: the default)
   double max_distance = -1;     // matching.max_distance (< 0: the default)
 };
+
+// The data, what runs beside ours, and the repetitions.
+void AddRunFlags(CLI::App& app, Args* args) {
+  app.add_option("--dataset", args->dataset,
+                 "Calibrated sequence (a Middlebury set), a set without "
+                 "calibration (with --no-truth), or a synthetic SPECIMEN "
+                 "(`ento3d synth --slices 1`: its images/ and "
+                 "truth/poses.json)")
+      ->type_name("DIR")
+      ->capture_default_str();
+  app.add_option("--par", args->par,
+                 "Calibration file (default: the dataset's *_par.txt)")
+      ->type_name("FILE");
+  app.add_option("--work", args->work, "Work folder of the colmap run")
+      ->type_name("DIR")
+      ->capture_default_str();
+  bench::AddRunsFlag(app, &args->runs,
+                     "Runs of each method (at least 1); times are their "
+                     "median");
+  bench::AddOffFlag(app, "--no-colmap", &args->colmap,
+                    "Leave out colmap's feature_extractor + matcher + mapper");
+  app.add_option("--colmap-matcher", args->colmap_matcher,
+                 "colmap's matcher: exhaustive or sequential")
+      ->check(CLI::IsMember({"exhaustive", "sequential"}))
+      ->capture_default_str();
+  bench::AddOffFlag(app, "--no-truth", &args->truth,
+                    "A set without calibration: nothing to score against");
+  app.add_flag("--guess-focal", args->guess_focal,
+               "Guess the focal length instead of using the given "
+               "calibration");
+  app.add_option("--focal-factor", args->focal_factor,
+                 "Guessed focal length / longer image side (<= 0: the "
+                 "default)")
+      ->capture_default_str();
+  app.add_flag("--refine-given", args->refine_given,
+               "Refine a given calibration instead of holding it fixed");
+  app.add_flag("--fix-distortion", args->fix_distortion,
+               "Hold the distortion parameters (sfm.refine_extra_params = "
+               "false)");
+}
+
+// Features and the choice of image pairs.
+void AddMatchingFlags(CLI::App& app, Args* args) {
+  app.add_option_function<std::string>(
+         "--detector",
+         [args](const std::string& name) {
+           args->detector = ParseFeatureDetector(name);
+         },
+         "Feature detector")
+      ->check(CLI::IsMember(
+          {"fast", "shi-tomasi", "hessian", "sift", "vlfeat-sift"}))
+      ->default_str(FeatureDetectorName(args->detector));
+  app.add_option("--max-features", args->max_features,
+                 "Most features per image (0: the default)")
+      ->capture_default_str();
+  app.add_flag("--root-sift", args->root_sift, "RootSIFT descriptors");
+  app.add_option("--border-margin", args->border_margin,
+                 "Drop points nearer an image border than this many SIGMAS "
+                 "(< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--contrast", args->contrast,
+                 "SIFT contrast threshold (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--max-distance", args->max_distance,
+                 "Largest descriptor distance of a match (0: any; < 0: the "
+                 "default)")
+      ->capture_default_str();
+  app.add_option("--partners", args->partners, "Partners preselected per image")
+      ->capture_default_str();
+  app.add_option("--window", args->window,
+                 "Each image is paired with this many following ones (0: "
+                 "the default)")
+      ->capture_default_str();
+  app.add_flag_callback(
+      "--quadratic", [args] { args->quadratic = 1; },
+      "Also pair each image with those 2^k after it beyond the window "
+      "(COLMAP's quadratic overlap)");
+  app.add_flag_callback(
+      "--no-quadratic", [args] { args->quadratic = 0; },
+      "Without the quadratic overlap (default: the library's)");
+  app.add_flag("--klt", args->klt, "Match consecutive images by KLT tracking");
+  app.add_flag("--blocks", args->blocks,
+               "Match consecutive images by block matching");
+  bench::AddOffFlag(app, "--no-pair-loops", &args->pair_loops,
+                    "Keep the verified pairs whose relative rotation no loop "
+                    "of pairs confirms");
+  app.add_option("--loop-deg", args->loop_deg,
+                 "A triangle of pairs is consistent when its composed "
+                 "rotation is within this many degrees of the identity (0: "
+                 "the default)")
+      ->capture_default_str();
+  app.add_option("--key-images", args->key_images,
+                 "Select key images first: klt (KLT flow), pcp (principal "
+                 "component points) or plain (all features matched)")
+      ->check(CLI::IsMember({"klt", "pcp", "plain"}));
+}
+
+// Two-view verification and the reconstruction's adjustment.
+void AddSfmFlags(CLI::App& app, Args* args) {
+  app.add_option("--verify", args->verify,
+                 "Verification model: essential or fundamental (default: "
+                 "the library's)")
+      ->check(CLI::IsMember({"essential", "fundamental"}));
+  app.add_option("--verify-error", args->verify_error,
+                 "Verification threshold, pixels (<= 0: the default)")
+      ->capture_default_str();
+  app.add_option("--ransac-seed", args->ransac_seed,
+                 "RANSAC sees the matches shuffled by this seed: reruns show "
+                 "the spread (0: matches in order)")
+      ->capture_default_str();
+  app.add_option("--growth", args->growth,
+                 "A global adjustment runs whenever the part has grown by "
+                 "this factor (0: only at the end; < 0: the default)")
+      ->capture_default_str();
+  app.add_option("--tolerance", args->tolerance,
+                 "Function tolerance of the intermediate adjustments (< 0: "
+                 "the default)")
+      ->capture_default_str();
+  app.add_option("--final-tolerance", args->final_tolerance,
+                 "Function tolerance of the final adjustment (<= 0: the "
+                 "default)")
+      ->capture_default_str();
+  app.add_option("--final-rounds", args->final_rounds,
+                 "Rounds of global adjustment and triangulation that end "
+                 "each part (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--min-angle", args->min_angle,
+                 "Smallest triangulation angle, degrees (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--loss", args->loss,
+                 "Robust loss: cauchy, huber or none (default: the "
+                 "library's)")
+      ->check(CLI::IsMember({"cauchy", "huber", "none"}));
+  app.add_option("--loss-scale", args->loss_scale,
+                 "Scale of the robust loss, pixels (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--max-reproj", args->max_reproj,
+                 "Largest reprojection error kept, pixels (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--pnp-error", args->pnp_error,
+                 "Registration (PnP) threshold, pixels (< 0: the default)")
+      ->capture_default_str();
+  app.add_option("--scale-weight", args->scale_weight,
+                 "Residuals are weighted by their feature's scale to the "
+                 "power -this (0: all the same; < 0: the default)")
+      ->capture_default_str();
+}
+
+void AddFlags(CLI::App& app, Args* args) {
+  AddRunFlags(app, args);
+  AddMatchingFlags(app, args);
+  AddSfmFlags(app, args);
+}
 
 struct Row {
   std::string method;
@@ -418,101 +575,20 @@ int main(int argc, char** argv) {
   CommandLauncher command_launcher;  // first, while the bench is small
   launcher = &command_launcher;
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--dataset")
-      args.dataset = next();
-    else if (a == "--par")
-      args.par = next();
-    else if (a == "--work")
-      args.work = next();
-    else if (a == "--runs")
-      args.runs = std::stoi(next());
-    else if (a == "--partners")
-      args.partners = std::stoi(next());
-    else if (a == "--no-pair-loops")
-      args.pair_loops = false;
-    else if (a == "--loop-deg")
-      args.loop_deg = std::stod(next());
-    else if (a == "--klt")
-      args.klt = true;
-    else if (a == "--max-features")
-      args.max_features = std::stoi(next());
-    else if (a == "--border-margin")
-      args.border_margin = std::stod(next());
-    else if (a == "--quadratic" || a == "--no-quadratic")
-      args.quadratic = a == "--quadratic";
-    else if (a == "--window")
-      args.window = std::stoi(next());
-    else if (a == "--root-sift")
-      args.root_sift = true;
-    else if (a == "--refine-given")
-      args.refine_given = true;
-    else if (a == "--growth")
-      args.growth = std::stod(next());
-    else if (a == "--tolerance")
-      args.tolerance = std::stod(next());
-    else if (a == "--min-angle")
-      args.min_angle = std::stod(next());
-    else if (a == "--loss")
-      args.loss = next();
-    else if (a == "--loss-scale")
-      args.loss_scale = std::stod(next());
-    else if (a == "--contrast")
-      args.contrast = std::stod(next());
-    else if (a == "--pnp-error")
-      args.pnp_error = std::stod(next());
-    else if (a == "--max-reproj")
-      args.max_reproj = std::stod(next());
-    else if (a == "--final-tolerance")
-      args.final_tolerance = std::stod(next());
-    else if (a == "--scale-weight")
-      args.scale_weight = std::stod(next());
-    else if (a == "--verify")
-      args.verify = next();
-    else if (a == "--final-rounds")
-      args.final_rounds = std::stoi(next());
-    else if (a == "--blocks")
-      args.blocks = true;
-    else if (a == "--fix-distortion")
-      args.fix_distortion = true;
-    else if (a == "--ransac-seed")
-      args.ransac_seed = static_cast<unsigned>(std::stoul(next()));
-    else if (a == "--detector") {
-      try {
-        args.detector = ParseFeatureDetector(next());
-      } catch (const OptionError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
-      }
-    } else if (a == "--key-images")
-      args.key_images = next();
-    else if (a == "--colmap-matcher")
-      args.colmap_matcher = next();
-    else if (a == "--no-colmap")
-      args.colmap = false;
-    else if (a == "--no-truth")
-      args.truth = false;
-    else if (a == "--guess-focal")
-      args.guess_focal = true;
-    else if (a == "--focal-factor")
-      args.focal_factor = std::stod(next());
-    else if (a == "--verify-error")
-      args.verify_error = std::stod(next());
-    else if (a == "--max-distance")
-      args.max_distance = std::stod(next());
-    else {
-      std::fprintf(stderr, "unknown argument %s (see the header)\n", a.c_str());
-      return 2;
-    }
-  }
+  CLI::App app{
+      "`ento3d sfm`'s image-queue SfM on a calibrated real sequence "
+      "(Middlebury templeRing by default) side by side with colmap "
+      "feature_extractor + matcher + mapper on the same images (CPU): per "
+      "method the registered images, mean reprojection error, 3D points, "
+      "rotation errors after Sim3 alignment onto the given calibration, "
+      "time per stage (median of --runs), peak memory and the core count. "
+      "USFM_BENCH_PER_IMAGE=1 in the environment prints each image's "
+      "errors.",
+      "usfm_bench"};
+  bench::SetUpApp(app);
+  AddFlags(app, &args);
+  if (const std::optional<int> done = bench::Parse(app, argc, argv))
+    return *done;
   try {
     if (!fs::is_directory(args.dataset)) {
       std::printf("dataset %s absent; nothing to measure\n",
@@ -523,18 +599,6 @@ int main(int argc, char** argv) {
         bench::LoadSequenceDataset(args.dataset, args.par, args.truth);
     const std::vector<fs::path>& images = dataset.images;
     const std::unique_ptr<Reconstruction>& truth = dataset.truth;
-    Require<OptionError>(args.colmap_matcher == "exhaustive" ||
-                             args.colmap_matcher == "sequential",
-                         "--colmap-matcher ", args.colmap_matcher,
-                         ": use exhaustive or sequential");
-    Require<OptionError>(
-        args.key_images.empty() || args.key_images == "klt" ||
-            args.key_images == "pcp" || args.key_images == "plain",
-        "--key-images ", args.key_images, ": use klt, pcp or plain");
-    Require<OptionError>(args.verify.empty() || args.verify == "essential" ||
-                             args.verify == "fundamental",
-                         "--verify ", args.verify,
-                         ": use essential or fundamental");
     std::unique_ptr<Camera> camera;
     if (truth && !args.guess_focal)
       camera = std::make_unique<Camera>(truth->cameras().begin()->second);
@@ -561,7 +625,7 @@ int main(int argc, char** argv) {
     std::printf("dataset: %s (%zu images)\n", args.dataset.c_str(),
                 images.size());
     Print(rows);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "usfm_bench: %s\n", e.what());
     return 2;
   }
