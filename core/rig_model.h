@@ -1,4 +1,4 @@
-// The analytic turntable rig model (REFERENCES.md §1), generalised so that a
+// The analytic turntable rig model (docs/methods.md §1), generalised so that a
 // real rig's small deviations are parameters.
 //
 // Nominal model (the paper): for tilt φ and pan θ the camera centre in the

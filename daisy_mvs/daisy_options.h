@@ -1,5 +1,5 @@
 // Parameters of the DAISY descriptor (Tola, Lepetit, Fua, PAMI 2010), with
-// the common values of Tola's library as defaults (REFERENCES.md §1).
+// the common values of Tola's library as defaults (docs/methods.md §1).
 #pragma once
 
 #include <string>

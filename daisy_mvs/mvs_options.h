@@ -1,5 +1,6 @@
-// Options of DAISY multi-view stereo (REFERENCES.md §1, after Tola, Strecha
-// and Fua 2012). Where the paper gives a constant it is the default.
+// Options of DAISY multi-view stereo (docs/methods.md §1, after Tola, Strecha
+// and Fua 2012). Where the paper gives a constant it is the default; why the
+// others have their values, with the measurements: docs/tuning.md.
 #pragma once
 
 #include <string>
@@ -12,11 +13,8 @@ struct DaisyMvsOptions {
   DaisyOptions daisy;
   // Scale DAISY's radius with the image. When on, daisy.radius (Tola's
   // 15 px) becomes 15 * kAutoRadiusScale * width / 2736, never below
-  // kMinAutoDaisyRadius; off keeps it. A wide window spans more than a leg
-  // and its best match lies behind the surface: on the synthetic specimen
-  // (daisy_mvs_bench, true poses, stride 2) radius 4 beat 8 at 640 px
-  // (F at 2 ground px 0.845 against 0.793) and 5 beat 9 at 1600 px (0.795
-  // against 0.774; with background filling 5 and 7 tie at 0.829/0.828).
+  // kMinAutoDaisyRadius; off keeps it. A window wider than a leg matches
+  // behind the surface (docs/tuning.md: DaisyMvsOptions::auto_daisy_radius).
   bool auto_daisy_radius = true;
   static constexpr double kAutoRadiusScale = 0.55;
   static constexpr int kMinAutoDaisyRadius = 4;
@@ -30,14 +28,9 @@ struct DaisyMvsOptions {
   // `camera_lamp` (the rig: `ento3d densify` sets it in a folder with a
   // rig.yaml) makes it kCameraLampShadingSigma at the rig's 2736 px width,
   // scaled to the image width like the DAISY radius (texture and shading
-  // both scale with it). Synthetic specimen (head lamp, daisy_mvs_bench,
-  // with ncc_shading_removal_sigma 3): at 1600 px, stride 4, sigma 4 takes
-  // the median accuracy from 0.620 to 0.588 ground px at equal completeness
-  // at 2 ground px (0.785, 0.784), 10 gives 0.607; at 640 px (the demo's
-  // stacked views, stride 1) 1.6 gives 0.0401 mm against 0.0436 unshaded
-  // and 0.0433 at 4. Off otherwise: under fixed lights the shading is the
-  // same in every view and a signal, and 4 lowers templeRing's
-  // completeness in the masks from 0.601 to 0.570 (dense_real_bench).
+  // both scale with it). Off otherwise: under fixed lights the shading is
+  // the same in every view, a signal to match (docs/tuning.md:
+  // DaisyMvsOptions::shading_removal_sigma).
   double shading_removal_sigma = 0.0;
   bool camera_lamp = false;
   static constexpr double kCameraLampShadingSigma = 6.84;  // 4 at 1600 px
@@ -63,14 +56,8 @@ struct DaisyMvsOptions {
   // deviation over the descriptor's support (a (2R+1)^2 window of the
   // image as given, before background filling) are not matched (0 = all
   // are). There is nothing to match in them but noise, which DAISY's
-  // normalisation makes look like texture. templeRing, matched without
-  // masks (dense_real_bench, stride 4): the share of points inside the
-  // temple's box rose from 0.899 (0) to 0.924 (1), 0.947 (2), 0.969 (3)
-  // and 0.986 (5), time fell from 88 s to 49 s (1), and completeness in
-  // the temple's silhouettes held at 0.601 up to 3 (0.581 at 5). On the
-  // synthetic specimen at 1600x1200 (daisy_mvs_bench, stride 2) 1 changed
-  // nothing (F at 2 ground px 0.861), while 3 lowered completeness at 2
-  // ground px from 0.909 to 0.892 (wings 0.855 to 0.814: smooth membrane).
+  // normalisation makes look like texture; 1 keeps smooth wing membrane
+  // (docs/tuning.md: DaisyMvsOptions::min_texture_std).
   double min_texture_std = 1.0;
   // Depth samples along the epipolar line are this many pixels apart in the
   // neighbour view (about one pixel, as the paper).
@@ -93,10 +80,8 @@ struct DaisyMvsOptions {
   // out (mixed with the background, and moving with the part's axis).
   // Windows whose grey levels vary by less than ncc_min_texture_std
   // (standard deviation over the window's specimen pixels) are too flat for
-  // their correlation to mean anything: kept as matched. The synthetic
-  // specimen's smooth texture at 1600 px (daisy_mvs_bench, stride 4): 2
-  // left 41 % of the depths unrefined, 1 leaves 26 % and brings the body's
-  // median accuracy from 0.700 to 0.670 ground px (wings 0.418 to 0.427).
+  // their correlation to mean anything: kept as matched (docs/tuning.md:
+  // DaisyMvsOptions::ncc_min_texture_std).
   int ncc_window_radius = 2;
   int ncc_silhouette_margin_px = 2;
   double ncc_search_ground_px = 6.0;
@@ -108,21 +93,16 @@ struct DaisyMvsOptions {
   // differently in each view, and NCC, which ignores only a window's gain
   // and offset, follows the shading behind a curved surface. Then
   // ncc_min_texture_std is in units of that ratio image (96 grey levels per
-  // unit ratio: 1 is a 1 % contrast). The synthetic specimen (head lamp,
-  // 1600 px, stride 4): 3 takes the median accuracy from 0.656 to 0.620
-  // ground px (body 0.670 to 0.609), 6 to 0.629, 2 is worse than 3; the
-  // same render lit evenly (ambient 1) gives 0.539 with neither.
+  // unit ratio: 1 is a 1 % contrast) (docs/tuning.md:
+  // DaisyMvsOptions::ncc_shading_removal_sigma).
   double ncc_shading_removal_sigma = 3.0;
 
   // Depths on parts at most this many DAISY radii wide on either side of
   // their centre line in the mask (legs, antennae) are not refined
   // photometrically but move from the part's axis, where silhouette
   // matching puts them, to its surface modelled as a round tube
-  // (thin_part_depth.h; 0 = off). At 1600 px (daisy_mvs_bench, stride 2)
-  // moving the depths the NCC refinement had left took the legs' per-view
-  // depth bias from +1.79 to +0.06 ground px and their median accuracy from
-  // 1.11 to 0.92 (0.8 radii: +0.89 and 1.00; 1.6: the same as 1.2); not
-  // refining them first took it from 1.07 to 0.73 (stride 4).
+  // (thin_part_depth.h; 0 = off) (docs/tuning.md:
+  // DaisyMvsOptions::thin_part_max_half_width).
   double thin_part_max_half_width = 1.2;
 
   // Compare only the descriptor histograms whose grid point lies inside the
@@ -135,11 +115,8 @@ struct DaisyMvsOptions {
   // epipolar_matcher.h): a sample is compared only when its point projects
   // into the dilated masks of all but search_carving_misses of
   // search_carving_views views chosen about 90 degrees from the reference
-  // (0 = off: the whole bounding sphere, as the paper). On the synthetic
-  // specimen at 1600x1200 (daisy_mvs_bench, stride 2) 4 views with 1 miss
-  // raised completeness at 2 ground px from 0.794 to 0.922 (wings 0.49 to
-  // 0.87) and F from 0.829 to 0.885, compared 70 % fewer samples, and cost
-  // 0.03 ground px of median accuracy (0.651 to 0.682).
+  // (0 = off: the whole bounding sphere, as the paper). Recovers thin parts
+  // and wings (docs/tuning.md: DaisyMvsOptions::search_carving_views).
   int search_carving_views = 4;
   int search_carving_misses = 1;
 
@@ -166,18 +143,8 @@ struct DaisyMvsOptions {
   // cross_view_ground_px ground pixels agree, and a depth is replaced by the
   // median of itself and the agreeing ones when cross_view_average is set;
   // it is removed when fewer than cross_view_min_views agree (0 = never).
-  // Each view's map comes from only 4 pairs, and on a 3 x 20 ring no more
-  // than 12 views lie within the matching's 50 degrees (asking for 20 or 30
-  // changed nothing): wider angles average over more views. The synthetic
-  // specimen at 1600 px (daisy_mvs_bench, stride 2, the same stored maps),
-  // median accuracy in ground px / completeness at 2 ground px: 12 views within
-  // 50 degrees, 3 px, mean 0.548 / 0.902; 20 within 70: 0.510 / 0.902; 30
-  // within 90: 0.489 / 0.902 (40 within 120: 0.493; all 59: 0.502, wings
-  // worse); the median instead of the mean 0.478 / 0.902 (3.5 px 0.462 / 0.901,
-  // 4 px 0.452 / 0.900: completeness falls as the tolerance widens). Removal
-  // stays off: requiring 1 confirming view (30 within 90 degrees, mean) took
-  // completeness at 2 ground px from 0.902 to 0.852 (wings 0.81) for 0.489 to
-  // 0.464 in accuracy.
+  // Averaging over a wide ring of views lowers the noise; removal costs
+  // completeness (docs/tuning.md: DaisyMvsOptions::cross_view_*).
   int cross_view_min_views = 0;
   double cross_view_ground_px = 3.0;
   bool cross_view_average = true;

@@ -31,10 +31,9 @@ cv::Mat TubeOffsetsPx(const MvsView& view, double max_half_width_px,
 
 // The thin-part samples of TubeOffsetsPx: CV_8U, 255 on them; empty when
 // `tube_offsets_px` is. The photometric refinement leaves these to the tube
-// model: its windows there hold mostly silhouette pixels, and at 1600 px
-// (daisy_mvs_bench, stride 4) refining them put the legs' depths 1.28
-// ground px behind the surface (0.34 when they are left to the tube) and
-// their median accuracy at 1.07 (0.73).
+// model: its windows there hold mostly silhouette pixels, and refining them
+// leaves the legs' depths behind the surface (docs/tuning.md:
+// DaisyMvsOptions::thin_part_max_half_width).
 cv::Mat ThinPartSamples(const cv::Mat& tube_offsets_px);
 
 // Moves each depth of `view_depth` with an offset in `tube_offsets_px`

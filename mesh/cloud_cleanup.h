@@ -24,10 +24,9 @@ struct CloudCleanupOptions {
   // A point that test rejects is kept when its mean distance is at most this
   // multiple of the median of its k neighbours' mean distances: a surface
   // seen at grazing angles or half occluded (the waist under the wings) is
-  // sparse but regular, an outlier is far apart from its neighbours. On the
-  // noise-free synthetic cloud the global test alone removed 3.6% of the
-  // points, all on the surface, and 6.5% of the body's area with them.
-  // 0 keeps the global test alone.
+  // sparse but regular, an outlier is far apart from its neighbours. 0 keeps
+  // the global test alone (docs/tuning.md:
+  // CloudCleanupOptions::statistical_local_ratio).
   double statistical_local_ratio = 2.0;
   // Radius outlier removal: points with fewer than radius_min_neighbours
   // others within radius_mm are removed. radius_mm = 0 disables it.
@@ -35,29 +34,18 @@ struct CloudCleanupOptions {
   int radius_min_neighbours = 4;
   // Jet smoothing (the last step): each point moves onto the quadric fitted
   // to its smooth_k nearest neighbours, averaging depth noise away before
-  // the surface interpolates the points. 0 disables it. On the 1600 px DAISY
-  // cloud of the synthetic specimen (voxel 1 ground px, advancing front;
-  // bench/mesh_quality_bench) k = 0 / 32 / 64 / 128 / 256 gave chamfer
-  // 0.92 / 0.69 / 0.62 / 0.61 / 0.67 ground px, area of body, legs and
-  // antennae +98 / +28 / +14 / +6 / +0.5 % (roughness at the points'
-  // spacing) and leg completeness 99.7 / 99.5 / 99.2 / 98.1 / 92.9 %: 256
-  // starts to flatten the legs. (The k = 0 entry was taken at voxel 0.5 px,
-  // the sweep with CGAL's jet smoothing, which this fit replaced; at k = 128
-  // this fit measured the same 0.61 px and +6.1 %.)
+  // the surface interpolates the points. 0 disables it; 256 starts to
+  // flatten the legs (docs/tuning.md: CloudCleanupOptions::smooth_k).
   int smooth_k = 128;
   // Robust refits of each jet (Tukey's biweight of the residuals; 0: plain
   // least squares). DAISY leaves a tail of points a few pixels inside the
-  // surface; the plain fit followed it: on the 1600 px cloud above, the
-  // smoothed body lay 0.24 ground px inside the truth (the raw cloud's
-  // points within 2 px of it: 0.05), legs 0.21 px; with 2 rounds 0.12 and
-  // 0.22 px.
+  // surface, which the plain fit follows (docs/tuning.md:
+  // CloudCleanupOptions::smooth_robust_rounds).
   int smooth_robust_rounds = 2;
   // Gaussian weights of the neighbours by distance, sigma = this x the
-  // median neighbour distance (0: all alike). A uniform fit over k = 128
-  // wraps around a leg's tube and pulls it in; at 1.0 the legs' offset was
-  // -0.11 px and the antennae's -0.03 px instead of -0.22 and -0.21, but
-  // the mesh came out rougher (area +2.4 % against +0.2 % after the mesh
-  // smoothing), so it is off by default.
+  // median neighbour distance (0: all alike). Off: it keeps legs round but
+  // roughens the mesh (docs/tuning.md:
+  // CloudCleanupOptions::smooth_spatial_sigma).
   double smooth_spatial_sigma = 0.0;
   // Neighbours used to estimate normals where the cloud has none.
   int normal_k = 16;

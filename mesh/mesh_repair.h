@@ -27,11 +27,8 @@ struct MeshRepairOptions {
   // quarter and three quarters of a sheet's vertices must be seen from
   // behind; regions seen from behind at more than three quarters are folds
   // turned inside out, and are turned around. Without normals only holes
-  // are filled. The bound was the border's length (0.1 of the diagonal),
-  // which left the 1600 px synthetic specimen's DAISY mesh open: its
-  // largest hole, the back of the abdomen under the wings, has a border of
-  // 64 mm around an opening 5.3 mm across (0.28 of the diagonal).
-  // A filled hole is a guess at unseen surface: the summary counts them.
+  // are filled. A filled hole is a guess at unseen surface: the summary
+  // counts them (docs/tuning.md: MeshRepairOptions::close_max_hole_fraction).
   double close_max_hole_fraction = 0.3;
 
   bool Check(std::string* error) const;

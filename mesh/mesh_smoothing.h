@@ -12,13 +12,9 @@
 namespace ento3d {
 
 struct MeshSmoothingOptions {
-  // Pairs of steps (one lambda, one mu); 0 disables the smoothing. On the
-  // 1600 px DAISY mesh of the synthetic specimen (bench/mesh_quality_bench,
-  // every hole filled, robust jet smoothing; measured on the written mesh)
-  // 0 / 10 / 20 gave area +8.1 / +0.9 / +0.2 % of the truth at a volume of
-  // -0.10 / -0.09 / -0.08 %, normal consistency 0.885 / 0.926 / 0.930 and
-  // legs completeness 87.6 / 85.3 / 85.0 %; in the pipeline, 20 gave area
-  // +0.8 % and volume -0.08 %.
+  // Pairs of steps (one lambda, one mu); 0 disables the smoothing. 20
+  // removes the excess area of a DAISY mesh (docs/tuning.md:
+  // MeshSmoothingOptions::iterations).
   int iterations = 20;
   // Weight of the shrinking step, in (0, 1).
   double lambda = 0.5;

@@ -22,9 +22,8 @@ std::string SurfaceMethodName(SurfaceMethod method);
 SurfaceMethod ParseSurfaceMethod(const std::string& name);
 
 struct SurfaceOptions {
-  // Advancing front by default: on true-depth clouds of the synthetic
-  // specimen it scores chamfer 0.14 ground px against Poisson's 1.09, keeps
-  // every leg and antenna, and is 4x faster (bench/mesh_quality_bench).
+  // Advancing front by default: closer to the truth than Poisson, keeps every
+  // leg and antenna, and is faster (docs/tuning.md: SurfaceOptions::method).
   SurfaceMethod method = SurfaceMethod::kAdvancingFront;
   // Neighbours defining the average spacing that scales the criteria below.
   int spacing_k = 6;
@@ -49,9 +48,8 @@ struct SurfaceOptions {
   // Advancing front: seeding of new components stops once this many in a
   // row grew fewer faces than af_small_component_fraction of the largest
   // (noise islands, removed by the repair anyway; 0 = seed until no
-  // triangle is left). CGAL scans the whole triangulation for each seed: on
-  // the 1600 px DAISY cloud of the synthetic specimen, 3000 islands took
-  // 11 minutes of a 12-minute reconstruction.
+  // triangle is left). CGAL scans the whole triangulation for each seed
+  // (docs/tuning.md: SurfaceOptions::af_stop_after_small_components).
   int af_stop_after_small_components = 30;
   double af_small_component_fraction = 0.01;
   // Hybrid: points farther than this many spacings from the Poisson surface

@@ -2,7 +2,7 @@
 # needs, the stamps that decide what is up to date, running each step as a
 # child process with its log, logs/run.json, and the `pipeline:` section of
 # rig.yaml. It is a library of its own rather than code in cli/ because
-# DESIGN.md keeps cli free of algorithms, and deciding what is stale, what
+# docs/design.md keeps cli free of algorithms, and deciding what is stale, what
 # to run and how to resume after a kill is logic that needs unit tests. It
 # depends on core only: the steps themselves are reached through the ento3d
 # executable, never by linking the sibling modules.

@@ -1,6 +1,6 @@
 // The shots of one acquisition, in the order the rig takes them: every view
 // (tilt-major, pan-minor) at one rail position, then the rail steps toward
-// the specimen (REFERENCES.md §1). Files are raw/NAME_sKK.EXT, the names
+// the specimen (docs/methods.md §1). Files are raw/NAME_sKK.EXT, the names
 // `ento3d stack` and `ento3d synth` use.
 #pragma once
 

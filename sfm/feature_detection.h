@@ -24,9 +24,7 @@ struct FeatureOptions {
   // Which detector finds the points.
   FeatureDetector detector = FeatureDetector::kSift;
   // Most points kept per image (strongest first). 8000, near COLMAP's
-  // 8192: on three synthetic 120-image orbits (bench/usfm_bench) the mean
-  // rotation errors were 0.0093 / 0.0087 / 0.0107 degrees against 0.0096 /
-  // 0.0104 / 0.0138 with 4000, for 1.6x the observations.
+  // 8192 (docs/tuning.md: FeatureOptions::max_features).
   int max_features = 8000;
   // Append a HOG descriptor to each point's descriptor (mixed features).
   bool add_hog = false;
@@ -48,29 +46,18 @@ struct FeatureOptions {
   // 0.02 / 3 for 0.02).
   double sift_contrast_threshold = 0.02;
   // SIFT (both): points nearer an image border than this many of their
-  // scales (sigma, half the keypoint size) are dropped (0: none). The
-  // detector's blur sees the border's padding there. Both SIFTs move an
-  // isolated Gaussian blob (sigma 1.5-5 px) 1.5 / 2 / 2.5 sigma from the
-  // border inward by 0.13-0.50 / 0.04-0.25 / 0.01-0.06 px, OpenCV's more
-  // than VLFeat's, and from 3 sigma on by at most 0.024 px; a self-calibration
-  // reads inward shifts at the edges as barrel distortion (k1 < 0). On ovfB
-  // our points within 2-3 sigma of a border sit 0.04-0.10 px inward of
-  // COLMAP's, farther in they agree to 0.003 px. Off, as it helped no more
-  // than the run-to-run spread: mean rotation errors (degrees, usfm_bench
-  // --guess-focal, one run each) on ovfB 0.0197 / 0.0196 / 0.0185 / 0.0172
-  // / 0.0227 with margins 0 / 2 / 3 / 4 / 6 (other RANSAC seeds at margin 0:
-  // 0.0211-0.0232); margin 4 against 0 elsewhere: ovfA 0.0086 / 0.0090,
-  // but ovfS5 0.0169 / 0.0136 and the orbit seqA 0.0054 / 0.0051.
+  // scales (sigma, half the keypoint size) are dropped (0: none): the
+  // detector's blur sees the border's padding there. Off: it helped no more
+  // than the run-to-run spread (docs/tuning.md:
+  // FeatureOptions::border_margin_sigmas).
   double border_margin_sigmas = 0.0;
   // Descriptor support diameter (pixels) for corner detectors without scale.
   double corner_size_px = 6.0;
   // RootSIFT (Arandjelovic and Zisserman 2012, as COLMAP normalises its
   // SIFT): the gradient histograms are L1-normalised and square-rooted, so
   // that L2 distance compares them as the Hellinger kernel does and a few
-  // large bins (an edge) weigh less; otherwise L2-normalised. Off: on three
-  // synthetic 120-image orbits (bench/usfm_bench, 4000 features) it gave
-  // mean rotation errors of 0.0114 / 0.0109 / 0.0131 degrees against
-  // 0.0096 / 0.0104 / 0.0138 without.
+  // large bins (an edge) weigh less; otherwise L2-normalised. Off: worse on
+  // two of three synthetic orbits (docs/tuning.md: FeatureOptions::root_sift).
   bool root_sift = false;
 
   bool Check(std::string* error) const;

@@ -18,9 +18,8 @@ struct MatchOptions {
   // Keep a match only when each point is the other's nearest neighbour.
   bool mutual = true;
   // Largest descriptor distance (L2) of a match; 0: any. COLMAP's matcher
-  // has such a limit (0.7 as an angle, about 0.69 in L2). Off: on the
-  // over-flight ovfS7 (bench/usfm_bench --guess-focal) 0.7 changed nothing
-  // and 0.5 left the mean rotation error at 0.0268 degrees.
+  // has such a limit (0.7 as an angle, about 0.69 in L2); off, as it changed
+  // nothing here (docs/tuning.md: MatchOptions::max_distance).
   double max_distance = 0;
   bool Check(std::string* error) const;
 };

@@ -56,21 +56,13 @@ struct ImageQueueSfmOptions {
   int init_max_partners = 6;
   // Median triangulation angle the initial pair needs (degrees).
   double init_min_angle_deg = 2.0;
-  // RANSAC threshold of the initial pair's essential matrix (pixels). Keep
-  // it tight: with a narrow field of view and a small baseline, a loose one
-  // lets the depth-reversed (Necker) solution fit as many points, and the
-  // whole model then grows flipped (templeRing: 150 degrees off at 4 px,
-  // 0.4 at 1 px).
+  // RANSAC threshold of the initial pair's essential matrix (pixels). Tight:
+  // a loose one lets the depth-reversed (Necker) solution win on a narrow
+  // field of view (docs/tuning.md: ImageQueueSfmOptions::init_max_error_px).
   double init_max_error_px = 1.0;
   // Observations above this reprojection error (pixels) are not used. 2
-  // rather than COLMAP's 4: matches a pixel or two off (to a neighbouring
-  // point) pass the pairs' 2 px verification and, within 4 px, pull on the
-  // poses even through the robust loss. Mean rotation errors (degrees,
-  // bench/usfm_bench --guess-focal) with 2 against 4: over-flights ovfA
-  // 0.0086 / 0.0154, ovfB 0.0268 / 0.0492; orbits seqA 0.0052 / 0.0052,
-  // seqB 0.0106 / 0.0112, seqC 0.0067 / 0.0077; templeRing (given K)
-  // 0.1007 / 0.1081. Applied only in the final adjustments, 2 px gave ovfB
-  // 0.0422: the part must grow with it.
+  // rather than COLMAP's 4: near-miss matches would pull on the poses
+  // (docs/tuning.md: ImageQueueSfmOptions::max_reprojection_px).
   double max_reprojection_px = 2.0;
   // RANSAC threshold of a new image's PnP (pixels): early in a part the
   // poses and intrinsics leave true observations farther off.
@@ -86,10 +78,8 @@ struct ImageQueueSfmOptions {
   // Each residual is weighted by the feature's detection scale (relative to
   // the image's finest) to the power -exponent: a feature's position is
   // only as precise as its scale, and SIFT's error grows in proportion.
-  // Mean rotation errors (degrees, bench/usfm_bench --guess-focal) with 1
-  // against 0.5 (the first version's): two synthetic over-flights 0.0153 /
-  // 0.0473 against 0.0269 / 0.0626, three orbits 0.0052 / 0.0112 / 0.0077
-  // against 0.0051 / 0.0109 / 0.0086. 0: all residuals weigh the same.
+  // 0: all residuals weigh the same (docs/tuning.md:
+  // ImageQueueSfmOptions::scale_weight_exponent).
   double scale_weight_exponent = 1.0;
   // Robust loss of the adjustments ("cauchy", "huber", "none") and scale.
   std::string loss = "cauchy";
@@ -98,10 +88,8 @@ struct ImageQueueSfmOptions {
   // grown by this factor since the last one (from 8 images on; 0: only at
   // the end), and `final_rounds` of global adjustment and triangulation end
   // each part. 1.6 rather than COLMAP's 1.1-1.3: with 8000 features per
-  // image the global adjustments dominate the mapper's time. On three
-  // synthetic 120-image orbits (bench/usfm_bench), 1.6 together with the
-  // 1e-4 tolerance below gave the same rotation errors as 1.3 with 1e-6, in
-  // 0.56x and 0.91x the mapping time on the two runs timed undisturbed.
+  // image the global adjustments dominate the mapper's time (docs/tuning.md:
+  // ImageQueueSfmOptions::global_growth_ratio).
   double global_growth_ratio = 1.6;
   int final_rounds = 2;
   // Local adjustments and the global ones while the part grows stop when
@@ -109,13 +97,9 @@ struct ImageQueueSfmOptions {
   // poses are refined again later, so they need not converge as tightly
   // as the final adjustments (1e-10).
   double intermediate_function_tolerance = 1e-4;
-  // The same for the final adjustments. 1e-6 rather than 1e-10: on the
-  // 120-image orbit seqC (bench/usfm_bench) the first final adjustment
-  // took 46 iterations (48.5 s) at 1e-10 and 5 (5.9 s) at 1e-6, the mapper
-  // 100.1 s against 45.8 s, for the same model to the digits shown
-  // (rotation error, points, focal length). On the over-flight ovfB the
-  // mean rotation error rose from 0.0473 to 0.0492 degrees (1e-7 gives the
-  // same), the mapper 33.2 s -> 24.2 s.
+  // The same for the final adjustments. 1e-6 rather than 1e-10: half the
+  // mapper's time for the same model (docs/tuning.md:
+  // ImageQueueSfmOptions::final_function_tolerance).
   double final_function_tolerance = 1e-6;
   // Solver iterations of a local and of the global adjustment.
   int local_iterations = 20;

@@ -21,44 +21,25 @@ namespace ento3d {
 
 struct PairSelectionOptions {
   // Each image with this many following ones (0: none). 10, as COLMAP's
-  // sequential matcher: on the synthetic orbit (3 degrees a step) tracks
-  // seen over a wider baseline took the mean rotation error from 0.011 to
-  // 0.007 degrees against window 4, for 2.3x the matching time.
+  // sequential matcher (docs/tuning.md: PairSelectionOptions::window).
   int window = 10;
   // Also the first `window` with the last `window` images.
   bool close_loop = false;
   // Also each image with those 2^k after it beyond the window (16, 32, 64,
   // ... for a window of 10), as COLMAP's sequential matcher's quadratic
-  // overlap: points followed over a longer baseline make longer tracks.
-  // Mean rotation errors (degrees, usfm_bench --guess-focal, with / without):
-  // over-flight ovfB over RANSAC seeds 0-3 (--ransac-seed) 0.0173 / 0.0197,
-  // 0.0203 / 0.0232, 0.0189 / 0.0211, 0.0208 / 0.0228; ovfS5 0.0124 /
-  // 0.0136, ovfA 0.0094 / 0.0090; orbits seqA 0.0046 / 0.0051, seqB 0.0095
-  // / 0.0106, seqC 0.0082 / 0.0066. ovfB: 1267 verified pairs against 1166.
+  // overlap: points followed over a longer baseline make longer tracks
+  // (docs/tuning.md: PairSelectionOptions::quadratic_overlap).
   bool quadratic_overlap = true;
   // Per image, the best partners by preselection (0: no preselection).
   // These pairs close loops (an orbit's end with its start) and join the
-  // strips of an over-flight, which a window alone never matches. Mean
-  // rotation error (usfm_bench --guess-focal, 0 -> 6 partners, degrees):
-  // orbits seqA 0.0093 -> 0.0051, seqB 0.0087 -> 0.0109, seqC 0.0107 ->
-  // 0.0086; the two-strip over-flight ovfA 0.0590 -> 0.0269. 12 rather
-  // than 6: the extra pairs (across an over-flight's strips, among others)
-  // hold down the bowl that a self-calibrated radial distortion lets
-  // parallel strips bend into (with it held at its true 0, ovfS7 gives
-  // 0.0094). 6 -> 12: over-flights ovfS7 0.0268 -> 0.0184, ovfB 0.0173 ->
-  // 0.0147, ovfS5 0.0124 -> 0.0115, ovfA 0.0094 -> 0.0111; orbits seqB
-  // 0.0095 -> 0.0092, seqC 0.0082 -> 0.0074, seqA 0.0046 -> 0.0047.
+  // strips of an over-flight, which a window alone never matches
+  // (docs/tuning.md: PairSelectionOptions::preselect_partners).
   int preselect_partners = 12;
   // Features per image the preselection matches.
   int preselect_features = 256;
   // ... those of the finest detection scale (smallest `size`) rather than
-  // the strongest: COLMAP's feature order (finest octave first) gave more
-  // verified pairs on the over-flight ovfB (1175 against 1144 with the
-  // same features reversed). Mean rotation errors (degrees, usfm_bench
-  // --guess-focal, one run each, finest against strongest): over-flights
-  // ovfB 0.0197 / 0.0268 (1167 against 1143 verified pairs), ovfA 0.0090
-  // / 0.0086; orbits seqA 0.0051 / 0.0052, seqB 0.0106 / 0.0106, seqC
-  // 0.0066 / 0.0067.
+  // the strongest, as COLMAP orders its features (docs/tuning.md:
+  // PairSelectionOptions::preselect_finest).
   bool preselect_finest = true;
   // Fewest preselection matches a partner needs.
   int preselect_min_matches = 12;
@@ -84,11 +65,8 @@ struct PairGeometry {
 struct PairConsistencyOptions {
   // A triangle of pairs (a, b), (b, c), (a, c) is consistent when its
   // composed rotation is within this angle of the identity (degrees).
-  // Loose on purpose: with a narrow field of view, rotations from essential
-  // matrices of right pairs are off by up to ~30 degrees now and then
-  // (templeRing), and dropping right pairs (above all loop closures) costs
-  // more accuracy than it gains; pairs matched on repeated texture are off
-  // by far more, or lie in no triangle and are weak.
+  // Loose on purpose: dropping right pairs costs more than wrong ones do
+  // (docs/tuning.md: PairConsistencyOptions::max_loop_deg).
   double max_loop_deg = 25.0;
   // A pair in no triangle cannot be checked; it is kept only with this many
   // inliers (weak unchecked pairs are mostly chance matches).

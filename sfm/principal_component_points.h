@@ -1,4 +1,4 @@
-// The UAV paper's feature compression (REFERENCES.md section 3): each
+// The UAV paper's feature compression (docs/methods.md §3): each
 // image's feature points are reduced to three principal component points
 // (PCPs) - their centroid and the centroid moved one standard deviation
 // along each principal axis of the points' spread - so that how far two

@@ -1,7 +1,7 @@
 // Pose-prior weighted bundle adjustment: free poses, each pulled toward its
 // prior (the rig's analytic pose) with weights from stated uncertainties,
 // and per-observation weights that trust short tracks less (the weighted
-// adjustment of the UAV paper, REFERENCES.md §3).
+// adjustment of the UAV paper, docs/methods.md §3).
 #pragma once
 
 #include <map>

@@ -66,12 +66,9 @@ struct RigBundleAdjustmentOptions {
   // otherwise the images do not show that the rig differs from its nominal
   // values, and the nominal rig is kept (points adjusted alone). Checked
   // where the covariance is computed (the refine command's last round); 0
-  // keeps every refinement. On an exact simulated rig photographed at
-  // 640x480, refinement moved the focal length by +2.9 % (0.9 sigma) and
-  // the poses by 0.24 deg / 0.49 mm, after which true points reprojected
-  // 6 px off. The largest change is a maximum over about eight parameters,
-  // and on exact rigs it reaches 1.2-3.0 sigma (the unit test's scenes),
-  // so the bar is 3 rather than 2.
+  // keeps every refinement. 3 rather than 2: the largest of about eight
+  // changes reaches 1.2-3.0 sigma on exact rigs (docs/tuning.md:
+  // RigBundleAdjustmentOptions::min_significance_sigmas).
   double min_significance_sigmas = 3.0;
   // Hold every rig parameter, the camera and the poses, and adjust the 3D
   // points alone (the refine_* switches and per-view corrections are

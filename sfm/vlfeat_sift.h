@@ -3,12 +3,9 @@
 // (first octave -1), 4 octaves of 3 levels, edge threshold 10, at most two
 // orientations per point. Given the grey image COLMAP makes (Rec. 709
 // weights), its points are COLMAP's to 1e-4 pixels. It lets the SfM run on
-// the features COLMAP runs on; it is not the default: one run each of
-// bench/usfm_bench --guess-focal --detector vlfeat-sift gave mean rotation
-// errors (degrees) of 0.0152 / 0.0191 / 0.0156 / 0.0181 on the over-flights
-// ovfS7 / ovfB / ovfS5 / ovfA (OpenCV's SIFT 0.0268 / 0.0173 / 0.0124 /
-// 0.0094) and 0.0048 / 0.0135 on the orbits seqA / seqB (OpenCV's 0.0046 /
-// 0.0095).
+// the features COLMAP runs on; it is not the default, as OpenCV's SIFT did
+// better on most synthetic sequences (docs/tuning.md:
+// FeatureOptions::detector).
 #pragma once
 
 #include <string>

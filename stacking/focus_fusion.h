@@ -25,9 +25,8 @@ struct FusionOptions {
   // Less pre-smoothing than the measure's own default (0.8, which the
   // alignment's texture masks keep): tells apart slices one rail step apart,
   // whose blur differs by about a pixel. The local window keeps a far leg
-  // beside a nearer body from taking the body's slice (stacking_bench, 12
-  // views of 3 synthetic scenes: PSNR in the mask +0.13 dB on average, 7
-  // views up by as much as 0.74 dB, 5 down by at most 0.21).
+  // beside a nearer body from taking the body's slice (docs/tuning.md:
+  // FusionOptions::focus).
   FocusMeasureOptions focus = {/*presmooth_sigma=*/0.5, /*window_sigma=*/2.0,
                                /*local_sigma=*/0.7};
   // Side of the median filter applied to the best-slice index (odd; 1 off).

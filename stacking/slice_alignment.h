@@ -58,9 +58,8 @@ struct AlignOptions {
   RailGeometry rail;
   // With a valid rail: refine its transforms by chained ECC between
   // neighbouring slices (a refined slice further than max_rail_deviation
-  // from the prediction keeps it). Off by default: on synth stacks (640x480,
-  // 25 slices of 1 mm) the rail alone gives 25.2 dB inside the mask, refined
-  // 21.0 dB (the chain drifts); for a lens that breathes, try it.
+  // from the prediction keeps it). Off by default: the chain drifts; for a
+  // lens that breathes, try it (docs/tuning.md: AlignOptions::refine_rail).
   bool refine_rail = false;
   // Largest accepted refinement: relative scale change, and shift in pixels
   // at the finest ECC level.

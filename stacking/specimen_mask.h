@@ -72,14 +72,8 @@ struct MaskOptions {
   // that span of each other cannot haze the gap between them (the slice in
   // focus shows it clean), so a tinted hole with membrane_depth_share of
   // the mask around it at one depth is a membrane that stays, whatever the
-  // cleanest slice shows. Measured by stacking_bench on 7 synthetic scenes
-  // (mask IoU without / with both; the values were chosen on seeds 1-5):
-  // seeds 1-5 0.9457 / 0.9542 / 0.9441 / 0.9427 / 0.9535 -> 0.9740 /
-  // 0.9711 / 0.9704 / 0.9733 / 0.9717; held out, seeds 6 and 7: 0.9664 /
-  // 0.9701 -> 0.9725 / 0.9772. Wings pay some of it (seed 1: wing recall
-  // 0.958 -> 0.907): membrane beside a part at another depth is hazed
-  // too. 0 reach: off; without a slice map (a single photograph) both are
-  // off.
+  // cleanest slice shows. 0 reach: off; without a slice map (a single
+  // photograph) both are off (docs/tuning.md: MaskOptions::haze_reach_px).
   int haze_reach_px = 8;
   double haze_keep_ratio = 0.45;
   double haze_min_depth_span = 4.0;

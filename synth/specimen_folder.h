@@ -1,5 +1,5 @@
 // `ento3d synth`: renders a synthetic specimen from the rig's views into a
-// specimen folder (../shared/DESIGN.md) with its ground truth:
+// specimen folder (docs/design.md) with its ground truth:
 //   rig.yaml               the nominal rig (the analytic priors)
 //   acquisition.json       one record per slice (view, tilt, pan, slice,
 //                          rail_mm, file, time), the rail step and the

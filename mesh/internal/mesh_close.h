@@ -33,13 +33,10 @@ struct CloseStats {
 // region seen from behind at more than three quarters of its vertices is a part
 // the surface reconstruction folded inside out (a leg joined to the body at its
 // root: orienting the whole component cannot turn it), not a sheet (doubling
-// those inflated the legs by a third): it is cut off, reversed, and its
-// openings are filled with the other holes. On the 1600 px DAISY cloud of the
-// synthetic specimen (mesh_quality_bench) this took the legs' inside-out share
-// from 78 % to 10 %, at +1.6 % of total area (the filled cuts). Folds are also
-// found in regions without a border (a part turned inside out within a closed
-// stretch: there one antenna of that cloud's mesh was, 49.8 % of the
-// antennae inside out, 2.1 % since). Each
+// those inflated the legs): it is cut off, reversed, and its openings are
+// filled with the other holes. Folds are also found in regions without a
+// border (a part turned inside out within a closed stretch) (docs/tuning.md:
+// MeshRepairOptions::close_max_hole_fraction). Each
 // membrane becomes a separate closed component of zero volume (the sheet and a
 // reversed copy sharing the sheet's border), counting both sides of the
 // membrane in the area as the specimen's exterior does. What remains open is
