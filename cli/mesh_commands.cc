@@ -117,7 +117,8 @@ void RunMesh(MeshArgs args) {
   }
   MeshPipelineSummary summary;
   RunMeshPipeline(cloud, inputs, args.options, out, &summary);
-  std::fputs(summary.Report().c_str(), stdout);
+  // The steps were logged on stderr as they ended; stdout gets the result.
+  std::fputs(summary.ResultReport().c_str(), stdout);
 }
 
 void AddMeshCommand(CLI::App& app) {

@@ -218,15 +218,20 @@ size_t WebFaceBudget(const TriangleMesh& mesh, size_t budget_bytes) {
   return static_cast<size_t>(0.97 * (double(budget_bytes) - fixed) / per_face);
 }
 
-std::string MeshPipelineSummary::Report() const {
+std::string MeshPipelineSummary::StepsReport() const {
   std::string out;
   if (cleanup.input_points > 0) out += cleanup.Report() + "\n";
   out += surface.Report() + "\n" + repair.Report() + "\n";
   out += smoothing.Report() + "\n";
   if (simplify.collapsed_edges > 0) out += simplify.Report() + "\n";
   out += colour.Report() + "\n";
-  out += StrCat("result: ", topology.Report(), "; ",
-                topology.IsWatertight() ? "watertight" : "open", "\n");
+  return out;
+}
+
+std::string MeshPipelineSummary::ResultReport() const {
+  std::string out =
+      StrCat("result: ", topology.Report(), "; ",
+             topology.IsWatertight() ? "watertight" : "open", "\n");
   if (web_faces > 0)
     out += StrCat("web: ", web_faces, " faces, ", web_bytes, " bytes\n");
   for (const fs::path& p : written) out += "wrote " + p.string() + "\n";
@@ -266,6 +271,7 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   LogInfo(s.smoothing.Report());
   mesh =
       SimplifyMesh(mesh, options.simplify, &s.simplify, source + " (surface)");
+  if (s.simplify.collapsed_edges > 0) LogInfo(s.simplify.Report());
   mesh.normals = ComputeVertexNormals(mesh);
   if (inputs.reconstruction && !inputs.images.empty()) {
     ColourFromViews(*inputs.reconstruction, inputs.images, options.colour,
@@ -275,6 +281,7 @@ TriangleMesh RunMeshPipeline(const PointCloud& cloud, const MeshInputs& inputs,
   } else {
     s.colour.source = "none";
   }
+  LogInfo(s.colour.Report());
   SortFaces(&mesh);
   s.topology = AnalyzeTopology(mesh);
 

@@ -58,7 +58,12 @@ struct MeshPipelineSummary {
   size_t web_bytes = 0;
   std::vector<std::filesystem::path> written;
   double seconds = 0.0;
-  std::string Report() const;
+  // One line per step (logged on stderr as each step ends).
+  std::string StepsReport() const;
+  // The result: topology, files written, total time (what `ento3d mesh`
+  // prints on stdout, so that it is not a second copy of the log).
+  std::string ResultReport() const;
+  std::string Report() const { return StepsReport() + ResultReport(); }
 };
 
 // What the pipeline reads besides the cloud (all optional).

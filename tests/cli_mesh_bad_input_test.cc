@@ -1,7 +1,8 @@
 // `ento3d mesh` and `ento3d measure` on bad input: an empty or tiny cloud,
 // NaN coordinates, a cloud without normals when the clean-up is skipped, a
 // non-manifold mesh: exit 2 with one line naming the file and the problem,
-// and no mesh written. An open mesh is measured, but without a volume.
+// and no mesh written. An open mesh is measured, but without a volume. And
+// a good cloud's summary is printed once (steps on stderr, result on stdout).
 #include <algorithm>
 #include <cmath>
 
@@ -80,6 +81,24 @@ TEST(CliMeshBadInput, NoNormalsWithoutCleanUp) {
                       "--method", "poisson"},
                      {"bare.ply", "no normals"});
   EXPECT_FALSE(fs::exists(dir / "mesh" / "mesh.ply"));
+}
+
+TEST(CliMesh, StepsAreLoggedOnceAndTheResultGoesToStdout) {
+  const fs::path dir = testing::FreshTempDir("cli_mesh_summary");
+  WritePlyPointCloud(dir / "sphere.ply", Sphere(4000, true));
+  const testing::CliResult result =
+      RunEnto3d({"mesh", (dir / "sphere.ply").string(), "--out",
+                 (dir / "mesh").string(), "--no-clean"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(fs::exists(dir / "mesh" / "mesh.ply"));
+  // Each step's line once, on stderr; stdout repeats none of them.
+  for (const char* step : {"surface (", "repair: ", "colour ("}) {
+    EXPECT_NE(result.err.find(step), std::string::npos) << result.err;
+    EXPECT_EQ(result.out.find(step), std::string::npos) << result.out;
+  }
+  EXPECT_NE(result.out.find("result: "), std::string::npos) << result.out;
+  EXPECT_EQ(result.err.find("result: "), std::string::npos) << result.err;
+  EXPECT_NE(result.out.find("wrote "), std::string::npos) << result.out;
 }
 
 TEST(CliMeasureBadInput, NonManifoldMeshIsRefused) {
