@@ -1,11 +1,13 @@
 // End to end through a real Slurm: a small collection of synthetic specimens
 // (one already done, one broken) submitted with `ento3d batch submit`, waited
 // for, checked with `ento3d batch status`, then resubmitted after the broken
-// one is fixed. scripts/test starts a single-node cluster (scripts/
-// slurm-local) and exports SLURM_CONF; without one this test fails and says
-// why, because a skipped cluster test would hide a broken batch feature.
+// one is fixed. The CTest fixture "slurm" starts a single-node cluster
+// (scripts/slurm-local); where none can start the test is skipped with the
+// reason, and under ENTO3D_REQUIRE_SLURM=1 (scripts/test) it fails instead,
+// so that CI never hides a broken batch feature behind a skip.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -52,19 +54,49 @@ testing::CliResult WaitForCollection(const fs::path& collection) {
   }
 }
 
-void RequireCluster() {
-  const char* failure = std::getenv("ENTO3D_SLURM_ERROR");
-  ASSERT_EQ(failure, nullptr) << failure;
-  ASSERT_NE(std::getenv("SLURM_CONF"), nullptr)
-      << "SLURM_CONF is not set: no Slurm cluster to test against. "
-         "scripts/test starts one with scripts/slurm-local; by hand: "
-         "eval \"$(scripts/slurm-local start /tmp/ento3d-slurm)\"";
-  const SubprocessResult sinfo = RunSubprocess({"sinfo", "--noheader"});
-  ASSERT_TRUE(sinfo.ok()) << "sinfo failed: " << sinfo.output;
+bool RequireSlurm() {
+  const char* require = std::getenv("ENTO3D_REQUIRE_SLURM");
+  return require != nullptr && std::string(require) == "1";
 }
 
-TEST(BatchSlurm, CollectionThroughJobArraysThenOnlyTheFailedOneAgain) {
-  RequireCluster();
+// Empty when a cluster answers; otherwise why not. Sets SLURM_CONF (which
+// the ento3d children inherit) from the fixture when it is not set.
+std::string ClusterUnavailable() {
+  const char* fixture = std::getenv("ENTO3D_SLURM_FIXTURE_DIR");
+  if (std::getenv("SLURM_CONF") == nullptr && fixture != nullptr) {
+    const fs::path dir(fixture);
+    if (fs::exists(dir / "unavailable"))
+      return ReadFileToString(dir / "unavailable");
+    if (fs::exists(dir / "slurm_conf")) {
+      std::string conf = ReadFileToString(dir / "slurm_conf");
+      while (!conf.empty() && std::isspace((unsigned char)conf.back()))
+        conf.pop_back();
+      setenv("SLURM_CONF", conf.c_str(), 1);
+    }
+  }
+  if (std::getenv("SLURM_CONF") == nullptr)
+    return "SLURM_CONF is not set and the CTest fixture 'slurm' did not run: "
+           "no Slurm cluster to test against (run this test through ctest, "
+           "or eval \"$(scripts/slurm-local start /tmp/ento3d-slurm)\")";
+  const SubprocessResult sinfo = RunSubprocess({"sinfo", "--noheader"});
+  if (!sinfo.ok()) return "sinfo failed: " + sinfo.output;
+  return "";
+}
+
+// The cluster of the CTest fixture "slurm" (cmake/slurm_fixture.sh), or of
+// SLURM_CONF. Without one each test is skipped with the fixture's reason,
+// unless ENTO3D_REQUIRE_SLURM=1 (scripts/test, CI) makes that a failure.
+class BatchSlurm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string why = ClusterUnavailable();
+    if (why.empty()) return;
+    if (RequireSlurm()) FAIL() << why;
+    GTEST_SKIP() << why;
+  }
+};
+
+TEST_F(BatchSlurm, CollectionThroughJobArraysThenOnlyTheFailedOneAgain) {
   const fs::path collection = testing::FreshTempDir("batch_slurm") / "insects";
   for (const char* name : {"ant", "bee", "broken", "done"}) {
     const testing::CliResult synth = RunEnto3d(
@@ -115,8 +147,7 @@ TEST(BatchSlurm, CollectionThroughJobArraysThenOnlyTheFailedOneAgain) {
       << final_status.out;
 }
 
-TEST(BatchSlurm, DensifySplitOverArrayTasksIsFusedByTheLastJob) {
-  RequireCluster();
+TEST_F(BatchSlurm, DensifySplitOverArrayTasksIsFusedByTheLastJob) {
   const fs::path collection = testing::FreshTempDir("batch_split") / "big";
   const fs::path specimen = collection / "beetle";
   const testing::CliResult synth = RunEnto3d(
