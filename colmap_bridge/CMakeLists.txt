@@ -41,4 +41,4 @@ ento3d_add_test(colmap_bridge prior_pairs SOURCES prior_pairs_test.cc
 ento3d_add_test(colmap_bridge rig_pairs SOURCES rig_pairs_test.cc
                 LIBS ento3d_colmap_bridge)
 ento3d_add_test(colmap_bridge colmap_refinement SOURCES colmap_refinement_test.cc
-                LIBS ento3d_colmap_bridge nlohmann_json::nlohmann_json)
+                LIBS ento3d_colmap_bridge nlohmann_json::nlohmann_json COST 30)

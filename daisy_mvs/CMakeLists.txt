@@ -26,7 +26,16 @@ target_compile_options(ento3d_daisy_mvs PRIVATE $<$<CONFIG:Release>:-O3>)
 ento3d_add_test(daisy_mvs daisy_descriptor SOURCES daisy_descriptor_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs descriptor_distance SOURCES descriptor_distance_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LIBS ento3d_daisy_mvs)
-ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs)
+# The longest unit test (about 60 s in Release): three shards, and its
+# scenes are rendered by the test's own code (HEAVY_TEST_CODE: -O1 when
+# sanitized, 94 s instead of 317 s); under the sanitizers its two accuracy
+# tests on the 40-view sphere
+# at strides 3 and 6 are left out (WritesOutputs, BadViews... and
+# SplitRuns... run the same matching, carving and fusion at stride 8).
+ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs
+                SHARDS 3 COST 60 HEAVY_TEST_CODE
+                SANITIZE_SKIP DaisyMvs.RecoversSphereDepth
+                              DaisyMvs.SearchCarvingKeepsTheDepthsAndSkipsSamples)
 ento3d_add_test(daisy_mvs depth_consistency SOURCES depth_consistency_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs thin_part_depth SOURCES thin_part_depth_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs view_depth SOURCES view_depth_test.cc LIBS ento3d_daisy_mvs)

@@ -50,3 +50,5 @@ endforeach()
 # one check, in the Sanitize build only.
 set_source_files_properties(poisson_surface.cc PROPERTIES
     COMPILE_OPTIONS "$<$<CONFIG:Sanitize>:-fno-sanitize=null>")
+# The longest of them (about 24 s): started first.
+set_tests_properties(mesh/surface PROPERTIES COST 24)

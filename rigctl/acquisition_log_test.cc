@@ -55,7 +55,7 @@ TEST(AcquisitionLogTest, DropsATornLastRecordAndRepairsTheFile) {
   text.resize(text.size() - 3);
   text += ",{\"shot\":2,\"vi";
   WriteFileAtomically(dir / "acquisition.json", text);
-  EXPECT_THROW(json::parse(text), json::exception);
+  EXPECT_THROW((void)json::parse(text), json::exception);
 
   AcquisitionLog log(dir, json::object());
   EXPECT_TRUE(log.repaired());

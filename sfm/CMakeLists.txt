@@ -32,10 +32,15 @@ target_link_libraries(ento3d_sfm PRIVATE PkgConfig::EXIF)
 # SIFT as COLMAP's CPU extractor computes it.
 target_link_libraries(ento3d_sfm PRIVATE VLFeat::vl)
 
+# Sanitized, the per-view corrections' 4.7 s (Release) become most of a
+# minute; the same adjustment runs in RecoversThePerturbedRig there.
+# The synthetic tracks (synthetic_tracks.cc) are made by the tests' own code:
+# HEAVY_TEST_CODE keeps it optimised when sanitized.
 ento3d_add_test(sfm rig_bundle_adjustment SOURCES rig_bundle_adjustment_test.cc synthetic_tracks.cc
-                LIBS ento3d_sfm)
+                LIBS ento3d_sfm COST 8 HEAVY_TEST_CODE
+                SANITIZE_SKIP RigBundleAdjustment.PerViewCorrectionsAbsorbUnmodelledErrors)
 ento3d_add_test(sfm prior_bundle_adjustment SOURCES prior_bundle_adjustment_test.cc synthetic_tracks.cc
-                LIBS ento3d_sfm)
+                LIBS ento3d_sfm HEAVY_TEST_CODE)
 ento3d_add_test(sfm rig_view_cost SOURCES rig_view_cost_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm)
 ento3d_add_test(sfm feature_detection SOURCES feature_detection_test.cc LIBS ento3d_sfm)
@@ -47,10 +52,15 @@ ento3d_add_test(sfm feature_tracks SOURCES feature_tracks_test.cc LIBS ento3d_sf
 ento3d_add_test(sfm block_matching SOURCES block_matching_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm principal_component_points SOURCES principal_component_points_test.cc LIBS ento3d_sfm)
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
-ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm)
+# Two shards; sanitized, the narrow field of view's 100-image sequence is
+# left out (the other cases run the same incremental SfM on shorter ones).
+ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm
+                SHARDS 2 COST 30 HEAVY_TEST_CODE
+                SANITIZE_SKIP ImageQueueSfmTest.NarrowFieldOfViewDoesNotStartFlipped)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)
 # Needs ../shared/datasets (Kermit); skips without it.
-ento3d_add_test(sfm sequence_reconnect SOURCES sequence_reconnect_test.cc LIBS ento3d_sfm)
+ento3d_add_test(sfm sequence_reconnect SOURCES sequence_reconnect_test.cc LIBS ento3d_sfm
+                COST 27)
 ento3d_add_test(sfm rig_refinement_rounds SOURCES rig_refinement_rounds_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm nlohmann_json::nlohmann_json)
 # Writes the EXIF of its test images with libexif.

@@ -39,10 +39,14 @@ foreach(name base64 report_html report_writer static_server)
 endforeach()
 
 # The report in a real browser: headless Debian chromium driven by
-# playwright-core loads the report of a small synthetic `ento3d run`.
+# playwright-core loads the report of a small synthetic `ento3d run` (not
+# in a units-only build, which has no executable).
+if(NOT ENTO3D_UNITS_ONLY)
 add_test(NAME viewer/browser
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/test/report_browser_test.mjs
           --ento3d $<TARGET_FILE:ento3d>
           --work ${CMAKE_BINARY_DIR}/test_tmp/viewer_browser
           --screenshot ${CMAKE_BINARY_DIR}/test_artifacts/report_screenshot.png)
-set_tests_properties(viewer/browser PROPERTIES TIMEOUT 900 LABELS pipeline)
+set_tests_properties(viewer/browser PROPERTIES TIMEOUT 900 LABELS pipeline
+                     COST 48)
+endif()
