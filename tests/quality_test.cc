@@ -1,0 +1,81 @@
+// Quality guards (CTest label "quality"): small, fast versions of the
+// benchmarks, each scored against the simulator's truth with a threshold
+// just below what the code scores today, so that a change that costs
+// quality fails CI instead of waiting for someone to run a bench. One seed,
+// small images; the full tables stay in bench/ (docs/tuning.md).
+//
+// Measured when the thresholds were set (`ento3d eval ... --json`):
+// - masks, 3 views 480x360, 16 slices, 8x8 outline samples, seed 1: pooled
+//   IoU 0.9604 (thin-part recall 0.9591); with the depth-haze peel off
+//   (--haze-reach 0) 0.9358.
+// - dense stereo, 2x12 views 480x360, true poses, stride 1, seed 1: F at 2
+//   ground px 0.8186 (median accuracy 0.0620 mm); with the NCC refinement
+//   off (--ncc-radius 0) 0.7903, with the paper's wide DAISY radius 12
+//   0.3696.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "core/test_util.h"
+#include "tests/cli_runner.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace ento3d {
+namespace {
+
+using testing::RunEnto3d;
+
+void RunStep(const std::vector<std::string>& args) {
+  const testing::CliResult result = RunEnto3d(args);
+  ASSERT_EQ(result.exit_code, 0) << args[0] << ": " << result.err;
+}
+
+json ReadJson(const fs::path& path) {
+  return json::parse(ReadFileToString(path));
+}
+
+TEST(Quality, MasksOfAStackedSpecimen) {
+  const fs::path folder = testing::FreshTempDir("quality_masks") / "specimen";
+  ASSERT_NO_FATAL_FAILURE(
+      RunStep({"synth", "--out", folder.string(), "--views", "1x3", "--width",
+               "480", "--height", "360", "--slices", "16", "--supersampling",
+               "8", "--seed", "1"}));
+  ASSERT_NO_FATAL_FAILURE(RunStep({"stack", folder.string()}));
+  ASSERT_NO_FATAL_FAILURE(RunStep({"mask", folder.string()}));
+  const fs::path scores = folder / "mask_scores.json";
+  ASSERT_NO_FATAL_FAILURE(
+      RunStep({"eval", "masks", (folder / "masks").string(), "--truth",
+               folder.string(), "--json", scores.string()}));
+  const json pooled = ReadJson(scores).at("pooled");
+  EXPECT_GE(pooled.at("iou").get<double>(), 0.955) << pooled.dump(1);
+  EXPECT_GE(pooled.at("thin_recall").get<double>(), 0.94) << pooled.dump(1);
+}
+
+TEST(Quality, DenseStereoWithTruePoses) {
+  const fs::path folder = testing::FreshTempDir("quality_stereo") / "specimen";
+  ASSERT_NO_FATAL_FAILURE(RunStep(
+      {"synth", "--out", folder.string(), "--views", "2x12", "--width", "480",
+       "--height", "360", "--slices", "1", "--with-masks", "--seed", "1"}));
+  ASSERT_NO_FATAL_FAILURE(
+      RunStep({"densify", folder.string(), "--poses", "truth"}));
+  const fs::path scores = folder / "cloud_scores.json";
+  ASSERT_NO_FATAL_FAILURE(RunStep(
+      {"eval", "cloud", (folder / "dense" / "fused.ply").string(), "--truth",
+       folder.string(), "--tau-px", "2", "--json", scores.string()}));
+  const json all = ReadJson(scores).at("parts").at(0);
+  ASSERT_EQ(all.at("name").get<std::string>(), "all");
+  const json& at_2px = all.at("thresholds").at(0);
+  EXPECT_GE(at_2px.at("fscore").get<double>(), 0.80) << all.dump(1);
+  EXPECT_GE(at_2px.at("completeness").get<double>(), 0.87) << all.dump(1);
+  EXPECT_LE(all.at("accuracy").at("median").get<double>(), 0.068)
+      << all.dump(1);
+}
+
+}  // namespace
+}  // namespace ento3d
