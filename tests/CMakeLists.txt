@@ -61,7 +61,7 @@ set_tests_properties(tests/batch_slurm PROPERTIES FIXTURES_REQUIRED slurm
 ento3d_add_cli_test(run_resume_refine SOURCES run_resume_refine_test.cc
                     LIBS ento3d_colmap_bridge LABELS pipeline COST 62)
 # Label "quality": small versions of the benchmarks with thresholds just
-# below today's scores (masks, dense stereo), so a change that costs quality
-# fails here (`ctest -L quality`).
+# below today's scores (stacking, masks, dense stereo, mesh), so a change
+# that costs quality fails here (`ctest -L quality`).
 ento3d_add_cli_test(quality SOURCES quality_test.cc
-                    LIBS nlohmann_json::nlohmann_json LABELS quality COST 25)
+                    LIBS nlohmann_json::nlohmann_json LABELS quality COST 80)

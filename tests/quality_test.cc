@@ -5,13 +5,18 @@
 // small images; the full tables stay in bench/ (docs/tuning.md).
 //
 // Measured when the thresholds were set (`ento3d eval ... --json`):
-// - masks, 3 views 480x360, 16 slices, 8x8 outline samples, seed 1: pooled
-//   IoU 0.9604 (thin-part recall 0.9591); with the depth-haze peel off
-//   (--haze-reach 0) 0.9358.
+// - stacking and masks, 3 views 480x360, 16 slices, 8x8 outline samples,
+//   seed 1: PSNR inside the true masks median 36.72 dB, mean 33.69 dB
+//   (without the slice alignment, --no-align: 16.46 dB); pooled mask IoU
+//   0.9604, thin-part recall 0.9591 (with the depth-haze peel off,
+//   --haze-reach 0: IoU 0.9358).
 // - dense stereo, 2x12 views 480x360, true poses, stride 1, seed 1: F at 2
-//   ground px 0.8186 (median accuracy 0.0620 mm); with the NCC refinement
-//   off (--ncc-radius 0) 0.7903, with the paper's wide DAISY radius 12
-//   0.3696.
+//   ground px 0.8186, completeness 0.8843, median accuracy 0.0620 mm (with
+//   the NCC refinement off, --ncc-radius 0: 0.7903, 0.8654, 0.0768 mm; with
+//   the paper's wide DAISY radius 12: F 0.3696).
+// - its mesh (`ento3d mesh`, defaults): F at 2 ground px 0.8610, chamfer
+//   0.0802 mm, normal consistency 0.8112 (without the mesh smoothing,
+//   --mesh-smooth 0: 0.8662, 0.0789 mm, 0.7406).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -40,7 +45,7 @@ json ReadJson(const fs::path& path) {
   return json::parse(ReadFileToString(path));
 }
 
-TEST(Quality, MasksOfAStackedSpecimen) {
+TEST(Quality, StackingAndMasksOfASpecimen) {
   const fs::path folder = testing::FreshTempDir("quality_masks") / "specimen";
   ASSERT_NO_FATAL_FAILURE(
       RunStep({"synth", "--out", folder.string(), "--views", "1x3", "--width",
@@ -52,12 +57,19 @@ TEST(Quality, MasksOfAStackedSpecimen) {
   ASSERT_NO_FATAL_FAILURE(
       RunStep({"eval", "masks", (folder / "masks").string(), "--truth",
                folder.string(), "--json", scores.string()}));
+  const fs::path image_scores = folder / "image_scores.json";
+  ASSERT_NO_FATAL_FAILURE(
+      RunStep({"eval", "images", (folder / "images").string(), "--truth",
+               folder.string(), "--masks", "--json", image_scores.string()}));
+  const json psnr = ReadJson(image_scores).at("psnr_db");
+  EXPECT_GE(psnr.at("median").get<double>(), 36.3) << psnr.dump(1);
+  EXPECT_GE(psnr.at("mean").get<double>(), 33.3) << psnr.dump(1);
   const json pooled = ReadJson(scores).at("pooled");
   EXPECT_GE(pooled.at("iou").get<double>(), 0.955) << pooled.dump(1);
   EXPECT_GE(pooled.at("thin_recall").get<double>(), 0.94) << pooled.dump(1);
 }
 
-TEST(Quality, DenseStereoWithTruePoses) {
+TEST(Quality, DenseStereoWithTruePosesThenItsMesh) {
   const fs::path folder = testing::FreshTempDir("quality_stereo") / "specimen";
   ASSERT_NO_FATAL_FAILURE(RunStep(
       {"synth", "--out", folder.string(), "--views", "2x12", "--width", "480",
@@ -75,6 +87,17 @@ TEST(Quality, DenseStereoWithTruePoses) {
   EXPECT_GE(at_2px.at("completeness").get<double>(), 0.87) << all.dump(1);
   EXPECT_LE(all.at("accuracy").at("median").get<double>(), 0.068)
       << all.dump(1);
+
+  ASSERT_NO_FATAL_FAILURE(RunStep({"mesh", folder.string()}));
+  const fs::path mesh_scores = folder / "mesh_scores.json";
+  ASSERT_NO_FATAL_FAILURE(RunStep(
+      {"eval", "mesh", (folder / "mesh" / "mesh.ply").string(), "--truth",
+       folder.string(), "--tau-px", "2", "--json", mesh_scores.string()}));
+  const json mesh = ReadJson(mesh_scores);
+  EXPECT_GE(mesh.at("thresholds").at(0).at("fscore").get<double>(), 0.845)
+      << mesh.at("thresholds").dump(1);
+  EXPECT_LE(mesh.at("chamfer_mm").get<double>(), 0.085);
+  EXPECT_GE(mesh.at("normal_consistency").get<double>(), 0.79);
 }
 
 }  // namespace
