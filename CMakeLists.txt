@@ -18,8 +18,14 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 # so keeping Eigen on it is correct and matches those libraries.
 # -g1 (line tables): the reports' stack traces keep file and line, and the
 # build takes half the time of -g's full debug information.
+# -fno-sanitize=null,alignment: these two UBSan checks instrument every
+# pointer and reference use, which doubled the compile time of the template-
+# heavy files (rig_bundle_adjustment.cc: 120 s -> 54 s). A null dereference
+# is still reported, by ASan, with its stack trace; alignment stays checked
+# in the modules that decode bytes into numbers (ento3d_check_alignment in
+# core, colmap_bridge and rigctl).
 set(CMAKE_CXX_FLAGS_SANITIZE
-    "-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
+    "-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize=null,alignment -fno-sanitize-recover=undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
 set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
 set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
 

@@ -1,12 +1,41 @@
 #include "batch/slurm_script.h"
 
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <sstream>
 
 #include "core/error.h"
 
 namespace ento3d {
+namespace {
+
+// Slurm's [D-]H[H][:MM[:SS]] time form. Hand-written: std::regex costs more
+// to compile than the rest of the file.
+bool IsSlurmTime(const std::string& text) {
+  const auto digits = [&](size_t at) {
+    size_t end = at;
+    while (end < text.size() &&
+           std::isdigit(static_cast<unsigned char>(text[end])))
+      ++end;
+    return end - at;
+  };
+  size_t at = 0;
+  const size_t dash = text.find('-');
+  if (dash != std::string::npos) {
+    if (dash == 0 || digits(0) != dash) return false;
+    at = dash + 1;
+  }
+  const size_t hours = digits(at);
+  if (hours < 1 || hours > 2) return false;
+  at += hours;
+  for (int group = 0; group < 2 && at < text.size(); ++group) {
+    if (text[at] != ':' || digits(at + 1) != 2) return false;
+    at += 3;
+  }
+  return at == text.size();
+}
+
+}  // namespace
 
 bool SlurmJobOptions::Check(std::string* error) const {
   if (job_name.empty() ||
@@ -23,8 +52,7 @@ bool SlurmJobOptions::Check(std::string* error) const {
     *error = StrCat("batch memory = ", memory_gb, " GB; must be >= 1");
     return false;
   }
-  static const std::regex kTime(R"(^(\d+-)?\d{1,2}(:\d{2}){0,2}$)");
-  if (!std::regex_match(time_limit, kTime)) {
+  if (!IsSlurmTime(time_limit)) {
     *error = StrCat("batch time limit \"", time_limit,
                     "\" is not Slurm's [D-]HH:MM:SS form (e.g. 04:00:00)");
     return false;

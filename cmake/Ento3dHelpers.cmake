@@ -15,6 +15,15 @@ target_precompile_headers(ento3d_test_pch PRIVATE
     <opencv2/imgproc.hpp> <algorithm> <cmath> <cstdio> <filesystem>
     <fstream> <map> <memory> <sstream> <string> <vector>)
 
+# ento3d_check_alignment(TARGET): the Sanitize build checks TARGET's pointer
+# alignment (UBSan's alignment check, off elsewhere for compile time; see
+# CMAKE_CXX_FLAGS_SANITIZE). For the libraries that decode file and wire
+# bytes into numbers, where a misaligned read is a real bug.
+function(ento3d_check_alignment target)
+  target_compile_options(${target} PRIVATE
+      $<$<CONFIG:Sanitize>:-fsanitize=alignment>)
+endfunction()
+
 # ento3d_add_test(MODULE NAME SOURCES... LIBS ... [SHARDS N] [COST C]
 #                 [SANITIZE_SKIP Suite.Test ...] [HEAVY_TEST_CODE])
 # Builds NAME_test from the sources and registers it in CTest as MODULE/NAME

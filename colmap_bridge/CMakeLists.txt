@@ -22,6 +22,7 @@ add_library(ento3d_colmap_bridge
   rig_pairs.cc
   sqlite_util.cc
 )
+ento3d_check_alignment(ento3d_colmap_bridge)
 target_link_libraries(ento3d_colmap_bridge
   PUBLIC ento3d_core
   PRIVATE SQLite::SQLite3 ZLIB::ZLIB nlohmann_json::nlohmann_json)

@@ -1,14 +1,28 @@
 #include "pipeline/step_progress.h"
 
+#include <cctype>
 #include <fstream>
-#include <regex>
 
 namespace ento3d {
 namespace {
 
-const std::regex& CountPattern() {
-  static const std::regex pattern(R"((\d+)/(\d+))");
-  return pattern;
+bool IsDigit(char c) { return std::isdigit(static_cast<unsigned char>(c)); }
+
+// The first "DONE/TOTAL" (digits on both sides of a slash) in the line.
+// Hand-written: std::regex costs more to compile than the rest of the file.
+bool FindCount(const std::string& line, double* done, double* total) {
+  for (size_t slash = line.find('/'); slash != std::string::npos;
+       slash = line.find('/', slash + 1)) {
+    size_t begin = slash;
+    while (begin > 0 && IsDigit(line[begin - 1])) --begin;
+    size_t end = slash + 1;
+    while (end < line.size() && IsDigit(line[end])) ++end;
+    if (begin == slash || end == slash + 1) continue;
+    if (done) *done = std::stod(line.substr(begin, slash - begin));
+    if (total) *total = std::stod(line.substr(slash + 1, end - slash - 1));
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -23,7 +37,7 @@ std::string LastProgressLine(const std::string& log_text) {
       line.pop_back();
     for (size_t at; (at = line.find("\033[K")) != std::string::npos;)
       line.erase(at, 3);
-    if (std::regex_search(line, CountPattern()) &&
+    if (FindCount(line, nullptr, nullptr) &&
         (line.find('%') != std::string::npos ||
          line.find(" done in ") != std::string::npos))
       return line;
@@ -34,11 +48,8 @@ std::string LastProgressLine(const std::string& log_text) {
 }
 
 double ProgressFraction(const std::string& line) {
-  std::smatch match;
-  if (!std::regex_search(line, match, CountPattern())) return -1.0;
-  const double done = std::stod(match[1].str());
-  const double total = std::stod(match[2].str());
-  if (total <= 0) return -1.0;
+  double done = 0, total = 0;
+  if (!FindCount(line, &done, &total) || total <= 0) return -1.0;
   return std::min(1.0, done / total);
 }
 

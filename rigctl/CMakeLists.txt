@@ -18,6 +18,7 @@ add_library(ento3d_rigctl
   serial_transport.cc
   termios_transport.cc
 )
+ento3d_check_alignment(ento3d_rigctl)
 target_link_libraries(ento3d_rigctl
   PUBLIC ento3d_core nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp PkgConfig::GPHOTO2 PkgConfig::SERIALPORT OpenSSL::Crypto)
