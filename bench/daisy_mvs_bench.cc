@@ -6,15 +6,15 @@
 // of --runs), per-stage times, peak memory (getrusage) and the core count.
 //   ento3d synth --out /tmp/s1600 --width 1600 --height 1200 --slices 1
 //       --with-masks
-//   daisy_mvs_bench /tmp/s1600 [--stride N] [--runs R] [--radius PX]
-//   [--no-strict] [--ncc-radius PX] [--ncc-search PX] [--ncc-margin PX]
-//   [--no-fill] [--no-hmask] [--shading-sigma S] [--refine-steps N]
-//   [--carve VIEWS] [--carve-misses K] [--consistency-px PX]
-//   [--min-consistent PAIRS] [--ratio R] [--thin RADII] [--cross-view N]
-//   [--cross-view-px PX] [--cross-view-views N] [--no-average]
-//   [--min-texture STD] [--ncc-min-texture STD] [--ncc-shading-sigma S]
-//   [--truth-check]
-//   [--truth-only]
+//   daisy_mvs_bench /tmp/s1600 [--runs R] [--radius PX] [--no-strict]
+//   [--no-fill] [--no-hmask] [--no-average] [--truth-check] [--truth-only]
+//   [--store DIR] [matching flags: those of `ento3d densify`, e.g.
+//   --stride N (default 2), --ncc-radius PX, --ncc-search-px PX,
+//   --ncc-margin-px PX, --shading-sigma S, --refine-steps N,
+//   --carve-views VIEWS, --carve-misses K, --consistency-px PX,
+//   --min-consistent PAIRS, --ratio R, --thin-parts RADII, --cross-view N,
+//   --cross-view-px PX, --cross-view-views N, --min-texture STD,
+//   --ncc-min-texture STD, --ncc-shading-sigma S]
 // Also per-view depth errors per part against truth/depth (signed: a bias
 // shows there first). --truth-check adds two checks of the render itself:
 // that the true depth maps agree across views, and where single-pixel
@@ -37,6 +37,7 @@
 
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
+#include "cli/option_flags.h"
 #include "core/image_io.h"
 #include "core/ply_io.h"
 #include "daisy_mvs/daisy_mvs.h"
@@ -297,96 +298,25 @@ struct Args {
   fs::path store_folder;
 };
 
-// What is matched and how: the descriptors and the depth search.
+// The options of `ento3d densify` (their flags and names), but for those
+// the flags below convert: --radius and the --no-* flags.
 void AddMatchingFlags(CLI::App& app, DaisyMvsOptions* o) {
-  app.add_option("--stride", o->stride, "Match every N-th pixel in x and y")
-      ->check(bench::AtLeast(1))
-      ->capture_default_str();
-  app.add_option("--min-texture", o->min_texture_std,
-                 "Leave unmatched the pixels whose grey levels vary by less "
-                 "than this standard deviation over the descriptor's "
-                 "support (0 = match all)")
-      ->capture_default_str();
-  app.add_option("--shading-sigma", o->shading_removal_sigma,
-                 "Divide images by their Gaussian blur of this sigma before "
-                 "the descriptors (0 = the camera lamp's: 4 at 1600 px, "
-                 "scaled to the image width)")
-      ->capture_default_str();
+  ento3d::cli::AddOptionFlags(
+      &app, o, "Matching options",
+      {"daisy-radius", "auto-daisy-radius", "fill-background",
+       "mask-descriptor-histograms", "cross-view-average"});
   bench::AddOffFlag(app, "--no-fill", &o->fill_background,
                     "Leave the background outside the masks as it is instead "
-                    "of filling it from the nearest specimen pixel");
+                    "of filling it from the nearest specimen pixel")
+      ->group("Matching options");
   bench::AddOffFlag(app, "--no-hmask", &o->mask_descriptor_histograms,
                     "Compare all descriptor histograms, not only those whose "
-                    "grid point lies inside the reference view's mask");
-  app.add_option("--refine-steps", o->refinement_steps,
-                 "Sub-sample refinement steps per sample (0 = parabola only)")
-      ->capture_default_str();
-  app.add_option("--ratio", o->ratio_threshold,
-                 "Accept the best depth only if S_best / S_second exceeds "
-                 "this")
-      ->capture_default_str();
-  app.add_option("--carve", o->search_carving_views,
-                 "Views about 90 degrees away whose masks bound the depth "
-                 "search (the visual hull; 0 = the whole bounding sphere)")
-      ->capture_default_str();
-  app.add_option("--carve-misses", o->search_carving_misses,
-                 "Of those, masks a searched point may fall outside")
-      ->capture_default_str();
-  app.add_option("--consistency-px", o->consistency_ground_px,
-                 "Two depths of a pixel agree within this many ground pixels")
-      ->capture_default_str();
-  app.add_option("--min-consistent", o->min_consistent_pairs,
-                 "Neighbour pairs (itself included) that must agree on a "
-                 "depth")
-      ->capture_default_str();
-}
-
-// The photometric (NCC) refinement and the thin parts.
-void AddRefinementFlags(CLI::App& app, DaisyMvsOptions* o) {
-  app.add_option("--ncc-radius", o->ncc_window_radius,
-                 "Photometric refinement window radius in pixels (0 = off)")
-      ->capture_default_str();
-  app.add_option("--ncc-search", o->ncc_search_ground_px,
-                 "Photometric refinement search range, +- ground pixels")
-      ->capture_default_str();
-  app.add_option("--ncc-margin", o->ncc_silhouette_margin_px,
-                 "Pixels at a mask's edge left out of refinement windows")
-      ->capture_default_str();
-  app.add_option("--ncc-min-texture", o->ncc_min_texture_std,
-                 "Keep the matched depth where the NCC window's grey levels "
-                 "vary by less than this standard deviation")
-      ->capture_default_str();
-  app.add_option("--ncc-shading-sigma", o->ncc_shading_removal_sigma,
-                 "Divide images by their blur of this sigma before the NCC "
-                 "refinement (0 = the grey images as they are)")
-      ->capture_default_str();
-  app.add_option("--thin", o->thin_part_max_half_width,
-                 "Move the depths on parts at most this many DAISY radii wide "
-                 "either side of their centre line from the part's axis to "
-                 "its round surface (0 = off)")
-      ->capture_default_str();
-}
-
-// Cross-view consistency and averaging of the depth maps.
-void AddCrossViewFlags(CLI::App& app, DaisyMvsOptions* o) {
-  app.add_option("--cross-view", o->cross_view_min_views,
-                 "Remove a depth that fewer than this many other views' "
-                 "depth maps agree with (0 = never)")
-      ->capture_default_str();
-  app.add_option("--cross-view-px", o->cross_view_ground_px,
-                 "Depths of other views agree within this many ground pixels")
-      ->capture_default_str();
-  app.add_option("--cross-view-views", o->cross_view_neighbours,
-                 "Views whose depth maps are read (0: the views matched "
-                 "with)")
-      ->capture_default_str();
-  app.add_option("--cross-view-angle", o->cross_view_max_angle_deg,
-                 "Those views see the scene centre at most this many degrees "
-                 "from the reference view")
-      ->capture_default_str();
+                    "grid point lies inside the reference view's mask")
+      ->group("Matching options");
   bench::AddOffFlag(app, "--no-average", &o->cross_view_average,
                     "Keep each depth instead of replacing it by the median "
-                    "of itself and the agreeing ones");
+                    "of itself and the agreeing ones")
+      ->group("Matching options");
 }
 
 void AddFlags(CLI::App& app, Args* args) {
@@ -403,8 +333,6 @@ void AddFlags(CLI::App& app, Args* args) {
                  "scaled to the image width)")
       ->capture_default_str();
   AddMatchingFlags(app, &args->options);
-  AddRefinementFlags(app, &args->options);
-  AddCrossViewFlags(app, &args->options);
   bench::AddOffFlag(app, "--no-strict", &args->strict,
                     "Score only the tolerant carving, not also the paper's "
                     "strict one");
@@ -438,6 +366,11 @@ int main(int argc, char** argv) {
     return *done;
   const fs::path& folder = args.folder;
   DaisyMvsOptions& options = args.options;
+  std::string error;
+  if (!options.Check(&error)) {
+    std::fprintf(stderr, "daisy_mvs_bench: %s (see --help)\n", error.c_str());
+    return bench::kExitUsage;
+  }
   try {
     const std::vector<MvsView> views = LoadSynthViews(folder);
     // Default: the library scales the paper's R = 15 px (for 2736 px wide

@@ -5,9 +5,10 @@
 // one), completeness of the depth maps inside the masks, cross-view depth
 // agreement, time (median of --runs), peak memory, and a picture of the
 // cloud from three sides.
-//   dense_real_bench DATASETS [--only temple|dtu] [--stride N] [--runs R]
-//       [--dtu-scale S] [--min-texture STD] [--shading-sigma S]
-//       [--ncc-shading-sigma S] [--pictures DIR]
+//   dense_real_bench DATASETS [--only temple|dtu] [--runs R]
+//       [--dtu-scale S] [--pictures DIR] [matching flags: those of `ento3d
+//       densify`, e.g. --stride N (default 2), --min-texture STD,
+//       --shading-sigma S, --ncc-shading-sigma S]
 // Masks for scoring: DTU's own. templeRing has none, and is matched without
 // (as scripts/demo does): its silhouette for scoring is the bright plaster
 // against the black cloth (grey > 40 after a 5x5 median, inside the box's
@@ -33,6 +34,7 @@
 
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/dtu.h"
 #include "colmap_bridge/middlebury.h"
 #include "core/error.h"
@@ -107,7 +109,7 @@ cv::Mat BoxSilhouette(const MvsView& view, const Eigen::Vector3d& lo,
   return mask;
 }
 
-RealSet LoadTemple(const fs::path& datasets, int stride) {
+RealSet LoadTemple(const fs::path& datasets, const DaisyMvsOptions& options) {
   const fs::path dir = datasets / "middlebury" / "templeRing";
   MiddleburyOptions mo;
   mo.scale = 1000.0;  // metres -> mm
@@ -129,13 +131,16 @@ RealSet LoadTemple(const fs::path& datasets, int stride) {
   set.mask_source =
       "bright pixels (grey > 40) inside the box's projection; matched "
       "without masks";
-  // As scripts/demo: the box lies within 175 mm of the origin.
-  set.options.stride = stride;
-  set.options.bounding_sphere_radius = 175.0;
+  // As scripts/demo: the box lies within 175 mm of the origin (unless
+  // --sphere-radius gives a radius).
+  set.options = options;
+  if (set.options.bounding_sphere_radius <= 0)
+    set.options.bounding_sphere_radius = 175.0;
   return set;
 }
 
-RealSet LoadDtu(const fs::path& datasets, int stride, double scale) {
+RealSet LoadDtu(const fs::path& datasets, const DaisyMvsOptions& options,
+                double scale) {
   const fs::path dir = datasets / "dtu" / "scan24";
   DtuOptions dto;
   dto.images_dir = dir / "images";
@@ -159,7 +164,7 @@ RealSet LoadDtu(const fs::path& datasets, int stride, double scale) {
     set.views.push_back(std::move(view));
   }
   set.mask_source = "DTU's masks (also used for matching)";
-  set.options.stride = stride;
+  set.options = options;
   return set;
 }
 
@@ -334,14 +339,19 @@ cv::Mat ThreeSides(const PointCloud& cloud, int panel) {
   return picture;
 }
 
+// The library's options, matching every second pixel.
+DaisyMvsOptions BenchOptions() {
+  DaisyMvsOptions options;
+  options.stride = 2;
+  return options;
+}
+
 struct Args {
   fs::path datasets;  // DATASETS: ../shared/datasets
   std::string only;   // "temple" or "dtu"; empty: both
-  int stride = 2;
+  DaisyMvsOptions options = BenchOptions();
   int runs = 1;  // the time is their median
   double dtu_scale = 0.5;
-  double min_texture = -1;  // < 0: the library's default
-  double shading_sigma = -1, ncc_shading_sigma = -1;  // likewise
   fs::path pictures;  // pictures of the clouds from three sides, or none
 };
 
@@ -353,30 +363,18 @@ void AddFlags(CLI::App& app, Args* args) {
       ->required();
   app.add_option("--only", args->only, "Match only this set (default: both)")
       ->check(CLI::IsMember({"temple", "dtu"}));
-  app.add_option("--stride", args->stride, "Match every N-th pixel in x and y")
-      ->check(bench::AtLeast(1))
-      ->capture_default_str();
   bench::AddRunsFlag(app, &args->runs,
                      "Runs of the matching per set (at least 1); the time "
                      "is their median");
   app.add_option("--dtu-scale", args->dtu_scale,
                  "DTU's images are scaled by this before matching")
       ->capture_default_str();
-  app.add_option("--min-texture", args->min_texture,
-                 "Leave unmatched the pixels whose grey levels vary by less "
-                 "than this standard deviation (< 0: the library's default)")
-      ->capture_default_str();
-  app.add_option("--shading-sigma", args->shading_sigma,
-                 "Divide images by their blur of this sigma before the "
-                 "descriptors (< 0: the library's default)")
-      ->capture_default_str();
-  app.add_option("--ncc-shading-sigma", args->ncc_shading_sigma,
-                 "Likewise before the NCC refinement (< 0: the library's "
-                 "default)")
-      ->capture_default_str();
   app.add_option("--pictures", args->pictures,
                  "Write a picture of each cloud from three sides into DIR")
       ->type_name("DIR");
+  // Those of `ento3d densify`; the temple's sphere radius is 175 mm unless
+  // given.
+  ento3d::cli::AddOptionFlags(&app, &args->options, "Matching options");
 }
 
 }  // namespace
@@ -397,10 +395,14 @@ int main(int argc, char** argv) {
     return *done;
   const fs::path& datasets = args.datasets;
   const std::string& only = args.only;
-  const int stride = args.stride, runs = args.runs;
-  const double dtu_scale = args.dtu_scale, min_texture = args.min_texture;
-  const double shading_sigma = args.shading_sigma;
-  const double ncc_shading_sigma = args.ncc_shading_sigma;
+  const DaisyMvsOptions& options = args.options;
+  const int runs = args.runs;
+  const double dtu_scale = args.dtu_scale;
+  std::string error;
+  if (!options.Check(&error)) {
+    std::fprintf(stderr, "dense_real_bench: %s (see --help)\n", error.c_str());
+    return ento3d::bench::kExitUsage;
+  }
   const fs::path& pictures = args.pictures;
   std::error_code ec;
   if (!fs::is_directory(datasets, ec)) {
@@ -410,27 +412,21 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "dense_real_bench: %u cores; stride %d; DTU scaled by %.2f; minimum "
-      "texture %s; shading sigma %s / NCC %s\n"
+      "texture %g; shading sigma %g / NCC %g\n"
       "| set | views | size | points | in box | completeness in masks "
       "(pooled / median view) | agreement median (px) | within 1 px | "
       "within 2 px | time (s) | peak (GB) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n",
-      std::thread::hardware_concurrency(), stride, dtu_scale,
-      min_texture < 0 ? "default" : std::to_string(min_texture).c_str(),
-      shading_sigma < 0 ? "default" : std::to_string(shading_sigma).c_str(),
-      ncc_shading_sigma < 0 ? "default"
-                            : std::to_string(ncc_shading_sigma).c_str());
+      std::thread::hardware_concurrency(), options.stride, dtu_scale,
+      options.min_texture_std, options.shading_removal_sigma,
+      options.ncc_shading_removal_sigma);
   std::vector<std::string> notes;
   try {
     for (const std::string& which :
          {std::string("temple"), std::string("dtu")}) {
       if (!only.empty() && only != which) continue;
-      RealSet set = which == "temple" ? LoadTemple(datasets, stride)
-                                      : LoadDtu(datasets, stride, dtu_scale);
-      if (min_texture >= 0) set.options.min_texture_std = min_texture;
-      if (shading_sigma >= 0) set.options.shading_removal_sigma = shading_sigma;
-      if (ncc_shading_sigma >= 0)
-        set.options.ncc_shading_removal_sigma = ncc_shading_sigma;
+      RealSet set = which == "temple" ? LoadTemple(datasets, options)
+                                      : LoadDtu(datasets, options, dtu_scale);
       std::vector<double> seconds;
       DaisyMvsResult result;
       for (int r = 0; r < runs; ++r) {

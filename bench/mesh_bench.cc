@@ -5,6 +5,7 @@
 // RSS, and area / volume / distance errors against the analytic surface.
 //
 //   mesh_bench [points=2000000] [runs=3] [threads=2] [voxel_mm=0.05]
+//              [--NAME VALUE: the pipeline's other options, as `ento3d mesh`]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
+#include "cli/option_flags.h"
 #include "core/mesh_topology.h"
 #include "mesh/mesh_pipeline.h"
 #include "mesh/test_shapes.h"
@@ -48,6 +50,15 @@ struct Args {
   int runs = 3;             // each stage's time is their median
   int threads = 2;          // OpenMP threads
   double voxel_mm = 0.05;   // the clean-up's voxel size
+  // The pipeline's other options (--NAME flags, Poisson by default); the
+  // voxel size and the threads come from the positional arguments.
+  MeshPipelineOptions options = PoissonOptions();
+
+  static MeshPipelineOptions PoissonOptions() {
+    MeshPipelineOptions options;
+    options.surface.method = SurfaceMethod::kPoisson;
+    return options;
+  }
 };
 
 void AddFlags(CLI::App& app, Args* args) {
@@ -66,6 +77,8 @@ void AddFlags(CLI::App& app, Args* args) {
   app.add_option("voxel_mm", args->voxel_mm,
                  "Voxel size of the clean-up's down-sampling, mm")
       ->capture_default_str();
+  cli::AddOptionFlags(&app, &args->options, "Mesh options",
+                      {"voxel", "num-threads"});
 }
 
 int Run(const Args& args) {
@@ -93,8 +106,7 @@ int Run(const Args& args) {
   const double true_area = reference.SurfaceArea();
   const double true_volume = 4.0 / 3.0 * M_PI * radii.prod();
 
-  MeshPipelineOptions options;
-  options.surface.method = SurfaceMethod::kPoisson;
+  MeshPipelineOptions options = args.options;
   options.cleanup.voxel_size_mm = voxel;
   options.cleanup.num_threads = threads;
   const std::filesystem::path out =

@@ -42,6 +42,7 @@
 #include "bench/bench_util.h"
 #include "bench/mesh_quality_truth.h"
 #include "bench/mesh_raster.h"
+#include "cli/option_flags.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/ply_io.h"
@@ -61,13 +62,9 @@ struct Args {
   std::vector<std::string> methods = {"poisson", "advancing-front"};
   double tau_px = 2.0;
   double voxel_px = 1.0;
-  int smooth_k = CloudCleanupOptions().smooth_k;
-  int smooth_robust = CloudCleanupOptions().smooth_robust_rounds;
-  int mesh_smooth = MeshSmoothingOptions().iterations;
-  int af_stop_after = SurfaceOptions().af_stop_after_small_components;
-  double outlier_local = CloudCleanupOptions().statistical_local_ratio;
-  // MeshRepairOptions::close_max_hole_fraction (0: leave the mesh open).
-  double close_fraction = MeshRepairOptions().close_max_hole_fraction;
+  // The mesh pipeline's options (each method starts from them; the voxel,
+  // threads and method come from --voxel-px, --threads and --methods).
+  MeshPipelineOptions mesh;
   std::vector<std::string> inputs = {"true-depth", "densify"};
   double noise_px = 0.0;
   fs::path out;                      // default FOLDER/mesh_quality
@@ -97,34 +94,19 @@ CLI::Option* AddListFlag(CLI::App& app, const std::string& name,
       ->default_str(current);
 }
 
-// The mesh pipeline's options that the bench varies.
+// The mesh pipeline's options: one flag per declared field, as `ento3d
+// mesh` has them, but the voxel size in ground pixels and the repair's
+// closing under the name docs/tuning.md uses.
 void AddMeshFlags(CLI::App& app, Args* args) {
   app.add_option("--voxel-px", args->voxel_px,
                  "Clean-up voxel size, ground pixels")
       ->capture_default_str();
-  app.add_option("--smooth-k", args->smooth_k,
-                 "Jet smoothing of the clean-up: neighbours of each point's "
-                 "quadric (0 = off)")
-      ->capture_default_str();
-  app.add_option("--smooth-robust", args->smooth_robust,
-                 "Robust refits of each jet (0 = plain least squares)")
-      ->capture_default_str();
-  app.add_option("--mesh-smooth", args->mesh_smooth,
-                 "Mesh smoothing: pairs of lambda / mu steps (0 = off)")
-      ->capture_default_str();
-  app.add_option("--outlier-local", args->outlier_local,
-                 "A statistical outlier is kept when its mean distance is at "
-                 "most this multiple of its neighbours' median (0 = the "
-                 "global test alone)")
-      ->capture_default_str();
-  app.add_option("--af-stop-after", args->af_stop_after,
-                 "Advancing front: stop seeding after this many small "
-                 "components in a row (0 = seed until no triangle is left)")
-      ->capture_default_str();
-  app.add_option("--close-fraction", args->close_fraction,
+  app.add_option("--close-fraction", args->mesh.repair.close_max_hole_fraction,
                  "Repair: close holes up to this fraction of the mesh's "
                  "bounding-box diagonal (0: leave the mesh open)")
       ->capture_default_str();
+  cli::AddOptionFlags(&app, &args->mesh, "Mesh options",
+                      {"voxel", "num-threads", "method", "close"});
 }
 
 void AddFlags(CLI::App& app, Args* args) {
@@ -198,15 +180,9 @@ double CpuSeconds() {
 
 MeshPipelineOptions MethodOptions(const std::string& method, const Args& args,
                                   double ground_px) {
-  MeshPipelineOptions options;
+  MeshPipelineOptions options = args.mesh;
   options.cleanup.voxel_size_mm = args.voxel_px * ground_px;
   options.cleanup.num_threads = args.threads;
-  options.cleanup.smooth_k = args.smooth_k;
-  options.cleanup.smooth_robust_rounds = args.smooth_robust;
-  options.smoothing.iterations = args.mesh_smooth;
-  options.surface.af_stop_after_small_components = args.af_stop_after;
-  options.cleanup.statistical_local_ratio = args.outlier_local;
-  options.repair.close_max_hole_fraction = args.close_fraction;
   options.scale_source = "synthetic scene (world in mm)";
   if (method == "poisson-untrimmed") {
     options.surface.method = SurfaceMethod::kPoisson;

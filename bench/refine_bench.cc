@@ -13,6 +13,7 @@
 // their standard deviations, the median time of each variant, the peak
 // memory and the core count.
 //   refine_bench [--width W] [--views TxP] [--folder DIR] [--runs R]
+//       [the settings of `ento3d refine`: --rounds N, --rig-loss L, ...]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -31,6 +32,7 @@
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/pose_bench_row.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "core/error.h"
 #include "core/rig_config_io.h"
@@ -59,7 +61,19 @@ struct Args {
   std::string folder;        // a rendered synth folder instead of a new render
   int runs = 1;              // each variant's time is their median
   bool skip_mapper = false;
+  // The settings every variant starts from (the features and matches are
+  // always reused from an earlier `ento3d refine` run).
+  ColmapRefineOptions refine;
+  RigBundleAdjustmentOptions rig;
+  PriorBundleAdjustmentOptions prior;  // the sigmas: rig.yaml's uncertainty
 };
+
+// The settings' flags, as `ento3d refine` names them.
+void DescribeOptions(OptionSet<Args>* set) {
+  set->Include("", &Args::refine);
+  set->Include("rig", &Args::rig);
+  set->Include("prior", &Args::prior);
+}
 
 void AddFlags(CLI::App& app, Args* args) {
   app.add_option("--width", args->width,
@@ -77,6 +91,9 @@ void AddFlags(CLI::App& app, Args* args) {
                      "median");
   app.add_flag("--skip-mapper", args->skip_mapper,
                "Leave out the colmap mapper from scratch");
+  cli::AddOptionFlags(
+      &app, args, "Refinement options",
+      {"reuse-matches", "prior-rotation-sigma-deg", "prior-position-sigma-mm"});
 }
 
 }  // namespace
@@ -96,6 +113,12 @@ int main(int argc, char** argv) {
   AddFlags(app, &args);
   if (const std::optional<int> done = bench::Parse(app, argc, argv))
     return *done;
+  std::string error;
+  if (!CheckDeclaredRanges(args, &error) || !args.refine.Check(&error) ||
+      !args.rig.Check(&error) || !args.prior.Check(&error)) {
+    std::fprintf(stderr, "refine_bench: %s (see --help)\n", error.c_str());
+    return bench::kExitUsage;
+  }
   try {
     fs::path folder = args.folder;
     if (folder.empty()) {
@@ -123,7 +146,7 @@ int main(int argc, char** argv) {
     ScorePoses(RigModel(nominal).MakeReconstruction(0), truth, &priors);
     rows.push_back(priors);
 
-    ColmapRefineOptions base;
+    ColmapRefineOptions base = args.refine;
     base.reuse_matches = true;  // from an earlier `ento3d refine` run
     ColmapRefineSummary matching;
     auto start = std::chrono::steady_clock::now();
@@ -142,8 +165,8 @@ int main(int argc, char** argv) {
         std::shared_ptr<RigRefinementRounds> rig_rounds;
         if (adjust == "rig") {
           // As `ento3d refine --refiner rig` does.
-          rig_rounds = std::make_shared<RigRefinementRounds>(
-              nominal, RigBundleAdjustmentOptions{}, options.rounds);
+          rig_rounds = std::make_shared<RigRefinementRounds>(nominal, args.rig,
+                                                             options.rounds);
           adjuster = [rig_rounds](int round, Reconstruction* r) {
             return rig_rounds->Adjust(round, r);
           };
@@ -154,7 +177,7 @@ int main(int argc, char** argv) {
                 RigModel(nominal).MakeReconstruction(0);  // outlives the loop
             for (const auto& [id, image] : prior_poses.images())
               priors_map[id] = image.cam_from_world;
-            PriorBundleAdjustmentOptions o;
+            PriorBundleAdjustmentOptions o = args.prior;
             o.rotation_sigma_deg = nominal.uncertainty.rotation_deg;
             o.position_sigma_mm = nominal.uncertainty.position_mm;
             const auto s = PriorBundleAdjust(priors_map, o, r);
@@ -247,7 +270,7 @@ int main(int argc, char** argv) {
     }
     exact.camera(exact.cameras().begin()->first) =
         RigModel(nominal).MakeCamera();
-    RigBundleAdjustmentOptions exact_options;
+    RigBundleAdjustmentOptions exact_options = args.rig;
     exact_options.compute_covariance = false;
     const RigBundleAdjustmentSummary equivalent =
         RigBundleAdjust(RigModel(nominal), exact_options, &exact);

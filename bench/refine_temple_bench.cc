@@ -17,7 +17,8 @@
 // runs, the peak memory (with colmap's processes) and the core count.
 //   refine_temple_bench [--dataset DIR] [--work DIR] [--runs R]
 //       [--rotation-deg D] [--shift-percent P] [--seed S] [--skip-mapper]
-//       [--reuse-matches]
+//       [--reuse-matches] [the settings of `ento3d refine`: --rounds N,
+//       --prior-loss L, ...]
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -32,6 +33,7 @@
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/pose_bench_row.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "colmap_bridge/middlebury.h"
 #include "core/error.h"
@@ -103,8 +105,18 @@ struct Args {
   double rotation_deg = 1.0;   // each pose turned by this, random axis
   double shift_percent = 1.0;  // each centre moved by this % of its distance
   unsigned seed = 7;           // of the random axes and directions
-  bool skip_mapper = false, reuse_matches = false;
+  bool skip_mapper = false;
+  // The settings every variant starts from (--reuse-matches: reuse the
+  // features and matches of an earlier run in --work).
+  ColmapRefineOptions refine;
+  PriorBundleAdjustmentOptions prior;  // the sigmas: refine's uncertainty
 };
+
+// The settings' flags, as `ento3d refine` names them.
+void DescribeOptions(OptionSet<Args>* set) {
+  set->Include("", &Args::refine);
+  set->Include("prior", &Args::prior);
+}
 
 void AddFlags(CLI::App& app, Args* args) {
   app.add_option("--dataset", args->dataset,
@@ -131,8 +143,11 @@ void AddFlags(CLI::App& app, Args* args) {
       ->capture_default_str();
   app.add_flag("--skip-mapper", args->skip_mapper,
                "Leave out the colmap mapper from scratch");
-  app.add_flag("--reuse-matches", args->reuse_matches,
+  app.add_flag("--reuse-matches", args->refine.reuse_matches,
                "Reuse the features and matches of an earlier run in --work");
+  cli::AddOptionFlags(
+      &app, args, "Refinement options",
+      {"reuse-matches", "prior-rotation-sigma-deg", "prior-position-sigma-mm"});
 }
 
 }  // namespace
@@ -152,6 +167,13 @@ int main(int argc, char** argv) {
   AddFlags(app, &args);
   if (const std::optional<int> done = bench::Parse(app, argc, argv))
     return *done;
+  std::string error;
+  if (!CheckDeclaredRanges(args, &error) || !args.refine.Check(&error) ||
+      !args.prior.Check(&error)) {
+    std::fprintf(stderr, "refine_temple_bench: %s (see --help)\n",
+                 error.c_str());
+    return bench::kExitUsage;
+  }
   const fs::path& dataset = args.dataset;
   const fs::path& work = args.work;
   const fs::path par = dataset / "templeR_par.txt";
@@ -185,8 +207,7 @@ int main(int argc, char** argv) {
     fs::remove_all(work / "sparse");
     WriteModel(work / "sparse", priors, ModelFormat::kBinary);
 
-    ColmapRefineOptions base;
-    base.reuse_matches = args.reuse_matches;
+    ColmapRefineOptions base = args.refine;
     ColmapRefineSummary matching;
     const double cpu0 = CpuSeconds(RUSAGE_CHILDREN);
     auto start = Clock::now();
@@ -213,7 +234,8 @@ int main(int argc, char** argv) {
               std::map<image_t, Rigid3> map;
               for (const auto& [id, image] : priors.images())
                 map[id] = image.cam_from_world;
-              PriorBundleAdjustmentOptions o;  // RigConfig{}'s uncertainty
+              // The sigmas: the variant's uncertainty (RigConfig{}'s).
+              PriorBundleAdjustmentOptions o = args.prior;
               o.rotation_sigma_deg = options.uncertainty.rotation_deg;
               o.position_sigma_mm = options.uncertainty.position_mm;
               return PriorBundleAdjust(map, o, r).FullReport();

@@ -11,14 +11,12 @@
 //                  [--supersampling 8] [--seed 1]
 //                  [--align rail|rail-ecc|ecc] [--no-enfuse]
 //                  [--no-speed] [--speed-only] [--dump DIR]
-//                  [--gain none|global|smooth] [--median N]
-//                  [--slice-sigma S] [--presmooth PX] [--window-sigma PX]
-//                  [--levels L] [--halo-distance D] [--keep-ratio R]
-//                  [--trim-radius PX] [--trim-passes N] [--clean-distance D]
-//                  [--haze-reach PX] [--haze-ratio R] [--haze-span SLICES]
+//                  [STACKING OPTIONS] [MASK OPTIONS]
 //                  [--mask-without-focus]
-//   --gain ... --clean-distance: stacking and masking options other than the
-//               defaults
+//   STACKING OPTIONS, MASK OPTIONS: settings other than the defaults, by
+//               the flags of `ento3d stack` (--gain, --median-size,
+//               --slice-sigma, ...) and `ento3d mask` (--outline-keep-ratio,
+//               --haze-reach, --background-degree, ...; see --help)
 //   stacking_bench --real ../shared/datasets [--dump DIR]
 //     masks on real photographs: DTU scan24 against its shipped masks (IoU
 //     per view and pooled), Middlebury rings as contact sheets of overlays
@@ -35,7 +33,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -49,6 +46,7 @@
 
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
+#include "cli/option_flags.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -92,11 +90,10 @@ struct Args {
   std::string align = "rail";
   std::string stack_only;
   fs::path dump;  // write the fused images and mask pictures here
-  // The stacking options of "ento3d stack", changed by --gain, --median,
-  // --slice-sigma, --presmooth, --window-sigma and --levels to compare
-  // settings.
+  // The stacking options of "ento3d stack" (its flags, but --align's
+  // refine-rail), to compare settings.
   StackViewOptions stack;
-  // The masking options, changed by --keep-ratio and --trim-radius.
+  // The masking options (the flags of `ento3d mask`).
   MaskOptions mask;
   // --real DATASETS: masks of DTU scan24 scored against its shipped masks,
   // and contact sheets of the Middlebury sets' overlays (into --dump).
@@ -173,76 +170,16 @@ void AddRunFlags(CLI::App& app, Args* args) {
       ->type_name("SLICE_DIR");
 }
 
-// --gain NAME: the stacking's gain model.
-void AddGainFlag(CLI::App& app, GainModel* gain) {
-  static const std::map<std::string, GainModel> kModels = {
-      {"none", GainModel::kNone},
-      {"global", GainModel::kGlobal},
-      {"smooth", GainModel::kSmooth}};
-  std::string current;
-  for (const auto& [name, model] : kModels)
-    if (model == *gain) current = name;
-  app.add_option_function<std::string>(
-         "--gain",
-         [gain](const std::string& name) { *gain = kModels.at(name); },
-         "Gain model of the slices: none, global or smooth")
-      ->check(CLI::IsMember({"none", "global", "smooth"}))
-      ->default_str(current);
-}
-
-// The stacking options of `ento3d stack`, to compare settings.
+// The stacking options of `ento3d stack`, to compare settings: every
+// declared field (the flags of `ento3d stack`, by the same names), but
+// refine-rail, which --align sets.
 void AddStackFlags(CLI::App& app, StackViewOptions* stack) {
-  AddGainFlag(app, &stack->gain);
-  FusionOptions& fusion = stack->fusion;
-  app.add_option("--median", fusion.median_size,
-                 "Side N of the median filter of the best-slice index (odd; "
-                 "1 off)")
-      ->capture_default_str();
-  app.add_option("--slice-sigma", fusion.slice_sigma,
-                 "Width S of the blend around the chosen slice, in slices")
-      ->capture_default_str();
-  app.add_option("--presmooth", fusion.focus.presmooth_sigma,
-                 "Focus measure's pre-smoothing sigma, pixels")
-      ->capture_default_str();
-  app.add_option("--window-sigma", fusion.focus.window_sigma,
-                 "Focus measure's window sigma, pixels")
-      ->capture_default_str();
-  app.add_option("--levels", fusion.max_levels,
-                 "Most pyramid levels L of the blend")
-      ->capture_default_str();
-  app.add_option("--halo-distance", fusion.background_distance,
-                 "Halo suppression: grey levels D from the background model "
-                 "(0 = off)")
-      ->capture_default_str();
+  cli::AddOptionFlags(&app, stack, "Stacking options", {"refine-rail"});
 }
 
-// The masking options of `ento3d mask`.
+// The masking options: every declared field, by the flags of `ento3d mask`.
 void AddMaskFlags(CLI::App& app, MaskOptions* mask) {
-  app.add_option("--keep-ratio", mask->outline_keep_ratio,
-                 "An outline pixel stays when its evidence is at least this "
-                 "share of the strongest within --trim-radius")
-      ->capture_default_str();
-  app.add_option("--trim-radius", mask->outline_trim_radius,
-                 "Outline trimming radius, pixels (1: neighbours only)")
-      ->capture_default_str();
-  app.add_option("--trim-passes", mask->outline_trim_passes,
-                 "Most outline trimming passes (0: no trimming)")
-      ->capture_default_str();
-  app.add_option("--clean-distance", mask->clean_background_distance,
-                 "A pixel some slice shows within this RMS distance D of "
-                 "the background is background (0: off)")
-      ->capture_default_str();
-  app.add_option("--haze-reach", mask->haze_reach_px,
-                 "Defocus haze between parts: reach, pixels (0: off)")
-      ->capture_default_str();
-  app.add_option("--haze-ratio", mask->haze_keep_ratio,
-                 "A mask pixel under this share of the strongest within the "
-                 "reach is haze")
-      ->capture_default_str();
-  app.add_option("--haze-span", mask->haze_min_depth_span,
-                 "... where the pixels that outshine it lie this many "
-                 "SLICES or more apart")
-      ->capture_default_str();
+  cli::AddOptionFlags(&app, mask, "Mask options");
 }
 
 void AddFlags(CLI::App& app, Args* args) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "cli/posed_views.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
@@ -101,6 +102,9 @@ void WriteColmapWorkspaceModel(const fs::path& folder,
 }
 
 void RunDensify(const DensifyCommandOptions& options) {
+  // Before the views are read: the flags' and rig.yaml's values.
+  std::string error;
+  Require<OptionError>(options.mvs.Check(&error), "densify: ", error);
   const fs::path folder(options.folder);
   std::string source;
   const Reconstruction poses = LoadPoses(folder, options.poses, &source);
@@ -165,101 +169,35 @@ void AddDensifyCommand(CLI::App& app) {
                 "Match every view again instead of reusing the current depth "
                 "maps stored in OUT/views");
   DaisyMvsOptions& m = options->mvs;
-  cmd->add_option("--stride", m.stride, "Match every N-th pixel in x and y")
-      ->capture_default_str();
-  cmd->add_option("--min-texture", m.min_texture_std,
-                  "Leave unmatched the pixels whose grey levels vary by less "
-                  "than this standard deviation over the descriptor's window "
-                  "(0 = match all)")
-      ->capture_default_str();
-  cmd->add_option("--ncc-min-texture", m.ncc_min_texture_std,
-                  "Keep DAISY's depth where the NCC window's grey levels vary "
-                  "by less than this standard deviation (too flat to refine)")
-      ->capture_default_str();
-  cmd->add_option("--ncc-shading-sigma", m.ncc_shading_removal_sigma,
-                  "Divide images by their blur of this sigma before the NCC "
-                  "refinement, removing the shading of a lamp that moves "
-                  "with the camera (0 = off)")
-      ->capture_default_str();
-  cmd->add_option("--neighbours", m.num_neighbours,
-                  "Neighbour views per reference view")
-      ->capture_default_str();
-  cmd->add_option("--ratio", m.ratio_threshold,
-                  "Best/second-best score ratio to accept a depth")
-      ->capture_default_str();
-  cmd->add_option("--min-consistent", m.min_consistent_pairs,
-                  "Neighbour pairs that must agree on a depth")
-      ->capture_default_str();
-  cmd->add_option("--consistency-px", m.consistency_ground_px,
-                  "Depth agreement tolerance, in ground pixels")
-      ->capture_default_str();
+  // The flags below convert: --daisy-radius also turns the automatic radius
+  // off, --shading-sigma left out lets a rig folder turn the camera lamp's
+  // on, and the --no-* flags turn a setting off.
+  AddOptionFlags(
+      cmd, &m, "Matching options",
+      {"daisy-radius", "auto-daisy-radius", "shading-sigma", "camera-lamp",
+       "mask-descriptor-histograms", "cross-view-average"});
   cmd->add_option("--daisy-radius", m.daisy.radius,
                   "DAISY descriptor radius in pixels (default: 8 at the "
                   "rig's 2736 px width, scaled to the image width, at least "
                   "4; the paper's is 15)")
-      ->each(
-          [mvs = &m](const std::string&) { mvs->auto_daisy_radius = false; });
-  CLI::Option* shading_sigma = cmd->add_option(
-      "--shading-sigma", m.shading_removal_sigma,
-      "Divide images by their blur of this sigma before the descriptors (0 = "
-      "off; default: in a rig folder, whose lamp moves with the camera, 4 at "
-      "1600 px scaled to the image width, else 0)");
-  cmd->add_option("--refine-steps", m.refinement_steps,
-                  "Sub-sample refinement steps per sample (0 = parabola only)")
-      ->capture_default_str();
-  cmd->add_option("--ncc-radius", m.ncc_window_radius,
-                  "Photometric refinement window radius in pixels (0 = off)")
-      ->capture_default_str();
-  cmd->add_option("--ncc-search-px", m.ncc_search_ground_px,
-                  "Photometric refinement search range, +- ground pixels")
-      ->capture_default_str();
-  cmd->add_option("--ncc-margin-px", m.ncc_silhouette_margin_px,
-                  "Pixels at the mask's edge left out of refinement windows")
-      ->capture_default_str();
-  cmd->add_option("--thin-parts", m.thin_part_max_half_width,
-                  "Move unrefined depths on parts at most this many DAISY "
-                  "radii wide either side of their centre line from the "
-                  "part's axis to its round surface (0 = off)")
-      ->capture_default_str();
-  cmd->add_option("--carve-views", m.search_carving_views,
-                  "Views about 90 degrees away whose masks bound the depth "
-                  "search (the visual hull; 0 = the whole sphere)")
-      ->capture_default_str();
-  cmd->add_option("--carve-misses", m.search_carving_misses,
-                  "Of those, masks a searched point may fall outside")
-      ->capture_default_str();
+      ->each([mvs = &m](const std::string&) { mvs->auto_daisy_radius = false; })
+      ->group("Matching options (daisy)");
+  CLI::Option* shading_sigma =
+      cmd->add_option(
+             "--shading-sigma", m.shading_removal_sigma,
+             "Divide images by their blur of this sigma before the "
+             "descriptors (0 = off; default: in a rig folder, whose lamp "
+             "moves with the camera, 4 at 1600 px scaled to the image width, "
+             "else 0)")
+          ->group("Matching options");
   cmd->add_flag("!--no-histogram-mask", m.mask_descriptor_histograms,
                 "Compare all descriptor histograms, also those on the "
-                "background around thin parts");
-  cmd->add_option("--cross-view", m.cross_view_min_views,
-                  "Depth maps of other views that must confirm a depth (0 = "
-                  "keep every depth)")
-      ->capture_default_str();
-  cmd->add_option("--cross-view-px", m.cross_view_ground_px,
-                  "Cross-view agreement tolerance, in ground pixels")
-      ->capture_default_str();
-  cmd->add_option("--cross-view-views", m.cross_view_neighbours,
-                  "Views whose depth maps confirm and average each view's (0 "
-                  "= the views it was matched with)")
-      ->capture_default_str();
-  cmd->add_option("--cross-view-angle", m.cross_view_max_angle_deg,
-                  "Largest angle (degrees, at the scene centre) between a "
-                  "view and those whose depth maps confirm and average it")
-      ->capture_default_str();
+                "background around thin parts")
+      ->group("Matching options");
   cmd->add_flag("!--no-cross-view-average", m.cross_view_average,
                 "Keep each view's own depths instead of the median of them "
-                "and the agreeing depths of other views");
-  cmd->add_option(
-         "--mask-misses", m.allowed_mask_misses,
-         "Views whose mask a point may fall outside (0 = strict carving)")
-      ->capture_default_str();
-  cmd->add_option("--sphere-radius", m.bounding_sphere_radius,
-                  "Scene radius around the origin (mm); 0 = from sparse points "
-                  "or cameras")
-      ->capture_default_str();
-  cmd->add_option("--cache-gb", m.descriptor_cache_gb,
-                  "Memory for cached descriptors")
-      ->capture_default_str();
+                "and the agreeing depths of other views")
+      ->group("Matching options");
   cmd->callback([options, shading_sigma] {
     std::error_code ec;
     if (shading_sigma->count() == 0 &&

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/model_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -25,11 +26,10 @@ namespace ento3d::cli {
 namespace {
 
 struct MeshArgs {
-  std::string input;   // specimen folder or cloud .ply
-  std::string out;     // default: FOLDER/mesh or beside the cloud
-  std::string model;   // COLMAP model folder for view colours
-  std::string images;  // folder of the views
-  std::string method = "advancing-front";
+  std::string input;      // specimen folder or cloud .ply
+  std::string out;        // default: FOLDER/mesh or beside the cloud
+  std::string model;      // COLMAP model folder for view colours
+  std::string images;     // folder of the views
   int colour_views = 40;  // most views loaded for colour (evenly spaced)
   bool no_view_colours = false;
   double web_budget_mb = 10.0;
@@ -88,7 +88,6 @@ void RunMesh(MeshArgs args) {
   const fs::path out = !args.out.empty() ? fs::path(args.out)
                        : is_folder       ? input / "mesh"
                                          : cloud_path.parent_path() / "mesh";
-  args.options.surface.method = ParseSurfaceMethod(args.method);
   Require<OptionError>(args.web_budget_mb > 0,
                        "--web-budget-mb = ", args.web_budget_mb,
                        ": must be > 0");
@@ -135,82 +134,15 @@ void AddMeshCommand(CLI::App& app) {
   cmd->add_option("--out", args->out,
                   "Output folder (default FOLDER/mesh, or mesh/ beside the "
                   "cloud)");
-  cmd->add_option("--method", args->method,
-                  "poisson (closed, trimmed far from the points), "
-                  "advancing-front (interpolating; keeps thin legs thin) or "
-                  "hybrid (Poisson body, advancing-front legs and antennae)")
-      ->capture_default_str();
-  cmd->add_option("--voxel", o.cleanup.voxel_size_mm,
-                  "Voxel size in mm for down-sampling (0: none)")
-      ->capture_default_str();
-  cmd->add_option("--outlier-k", o.cleanup.statistical_k,
-                  "Neighbours of the statistical outlier removal (0: off)")
-      ->capture_default_str();
-  cmd->add_option("--outlier-std", o.cleanup.statistical_std_ratio,
-                  "Standard deviations beyond which a point is an outlier")
-      ->capture_default_str();
-  cmd->add_option("--outlier-local", o.cleanup.statistical_local_ratio,
-                  "Keep a rejected point whose mean neighbour distance is at "
-                  "most this multiple of its neighbours' (sparse but regular "
-                  "surface; 0: the global test alone)")
-      ->capture_default_str();
-  cmd->add_option("--radius", o.cleanup.radius_mm,
-                  "Radius outlier removal: radius in mm (0: off)")
-      ->capture_default_str();
-  cmd->add_option("--radius-neighbours", o.cleanup.radius_min_neighbours,
-                  "Radius outlier removal: neighbours needed")
-      ->capture_default_str();
-  cmd->add_option("--smooth-k", o.cleanup.smooth_k,
-                  "Jet smoothing: move each point onto the quadric through "
-                  "this many neighbours before meshing (0: off)")
-      ->capture_default_str();
-  cmd->add_option("--smooth-robust", o.cleanup.smooth_robust_rounds,
-                  "Jet smoothing: robust refits that ignore points off the "
-                  "surface (0: plain least squares)")
-      ->capture_default_str();
+  // One flag per declared field (mesh/mesh_pipeline.h); these are set by
+  // the flags below instead: bare flags, and the budget in MB.
+  AddOptionFlags(cmd, &o, "Mesh options",
+                 {"recompute-normals", "no-clean", "web-budget-bytes"});
   cmd->add_flag("--recompute-normals", o.cleanup.recompute_normals,
                 "Estimate normals even when the cloud has them");
   cmd->add_flag("--no-clean", o.skip_cleanup,
                 "Skip the clean-up (the cloud is clean and has oriented "
                 "normals)");
-  cmd->add_option("--trim", o.surface.trim_factor,
-                  "Poisson: remove faces farther than this many point "
-                  "spacings from the cloud (0: keep all)")
-      ->capture_default_str();
-  cmd->add_option("--poisson-radius", o.surface.poisson_radius,
-                  "Poisson: largest triangle size, in point spacings (smaller: "
-                  "finer mesh, finer colours)")
-      ->capture_default_str();
-  cmd->add_option("--poisson-distance", o.surface.poisson_distance,
-                  "Poisson: surface approximation error, in point spacings")
-      ->capture_default_str();
-  cmd->add_option("--af-max-edge", o.surface.af_max_edge_factor,
-                  "Advancing front: longest triangle edge, in point spacings "
-                  "(0: no limit; larger bridges gaps between legs)")
-      ->capture_default_str();
-  cmd->add_option("--af-stop-after", o.surface.af_stop_after_small_components,
-                  "Advancing front: stop seeding new pieces after this many "
-                  "in a row stayed under 1% of the largest (noise islands; "
-                  "0: seed until nothing is left)")
-      ->capture_default_str();
-  cmd->add_option("--hole-edges", o.repair.max_hole_edges,
-                  "Fill holes bounded by at most this many edges")
-      ->capture_default_str();
-  cmd->add_option("--close", o.repair.close_max_hole_fraction,
-                  "Close the surface: make wings (sheets seen from both "
-                  "sides) two-sided and fill holes at most this fraction of "
-                  "the bounding-box diagonal across (0: leave open)")
-      ->capture_default_str();
-  cmd->add_option("--mesh-smooth", o.smoothing.iterations,
-                  "Taubin smoothing of the repaired mesh: iterations (0: off)")
-      ->capture_default_str();
-  cmd->add_option("--target-faces", o.simplify.target_faces,
-                  "Decimate the mesh to at most this many faces (0: keep)")
-      ->capture_default_str();
-  cmd->add_option("--max-error", o.simplify.max_error_mm,
-                  "Decimate while the error stays below this many mm (0: "
-                  "no decimation by error)")
-      ->capture_default_str();
   cmd->add_option("--web-budget-mb", args->web_budget_mb,
                   "Size budget of mesh.glb in MB (10^6 bytes)")
       ->capture_default_str();
@@ -228,14 +160,16 @@ void AddMeshCommand(CLI::App& app) {
 }
 
 struct MeasureArgs {
-  std::string input;      // mesh file or specimen folder
-  std::string landmarks;  // landmarks JSON
-  std::string model;      // reconstruction for pixel landmarks
-  std::string json;       // output JSON
-  double pixel_sigma = TriangulationOptions{}.pixel_sigma;
+  std::string input;                   // mesh file or specimen folder
+  std::string landmarks;               // landmarks JSON
+  std::string model;                   // reconstruction for pixel landmarks
+  std::string json;                    // output JSON
+  TriangulationOptions triangulation;  // defaults of pixel landmarks
 };
 
 void RunMeasure(const MeasureArgs& args) {
+  std::string error;
+  Require<OptionError>(args.triangulation.Check(&error), error);
   const fs::path input(args.input);
   std::error_code ec;
   const bool is_folder = fs::is_directory(input, ec);
@@ -250,11 +184,9 @@ void RunMeasure(const MeasureArgs& args) {
     const fs::path model =
         FindModel(is_folder ? input : fs::path(), args.model);
     if (!model.empty()) reconstruction = ReadModel(model);
-    TriangulationOptions defaults;
-    defaults.pixel_sigma = args.pixel_sigma;
     AddLandmarkDistances(
         ReadLandmarks(args.landmarks, model.empty() ? nullptr : &reconstruction,
-                      defaults),
+                      args.triangulation),
         &measurements);
   }
   std::fputs(measurements.Table().c_str(), stdout);
@@ -286,9 +218,7 @@ void AddMeasureCommand(CLI::App& app) {
                   "mesh/landmarks.h)");
   cmd->add_option("--model", args->model,
                   "COLMAP model for pixel landmarks (default FOLDER/sparse)");
-  cmd->add_option("--pixel-sigma", args->pixel_sigma,
-                  "Standard deviation of a clicked pixel")
-      ->capture_default_str();
+  AddOptionFlags(cmd, &args->triangulation, "Landmark options");
   cmd->add_option("--json", args->json,
                   "Write the measurements here (default measurements.json "
                   "beside the mesh)");

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/colmap_refinement.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -35,6 +37,26 @@ struct RefineCommandOptions {
   RigBundleAdjustmentOptions rig;
   PriorBundleAdjustmentOptions prior;
 };
+
+// The flags of the declared settings: colmap's as they are, the rig and
+// prior adjusters' under rig- and prior- (they share names such as loss).
+void DescribeOptions(OptionSet<RefineCommandOptions>* set) {
+  set->Include("", &RefineCommandOptions::colmap);
+  set->Include("rig", &RefineCommandOptions::rig);
+  set->Include("prior", &RefineCommandOptions::prior);
+}
+
+// Every declared name of Options but `keep`: the skip set of
+// AddOptionFlags that adds the flag of `keep` alone.
+template <typename Options>
+std::set<std::string> AllNamesBut(const std::string& keep) {
+  // Held: fields() of a temporary would not outlive the loop's start.
+  const OptionSet<Options> set = DeclaredOptions<Options>();
+  std::set<std::string> names;
+  for (const OptionField& field : set.fields())
+    if (field.name != keep) names.insert(field.name);
+  return names;
+}
 
 ReconstructionAdjuster PriorAdjuster(const fs::path& prior_model,
                                      const PriorBundleAdjustmentOptions& o) {
@@ -67,6 +89,16 @@ void RunRefine(RefineCommandOptions options) {
   const RigUncertainty& sigmas = has_rig ? rig.uncertainty : colmap.uncertainty;
   options.prior.rotation_sigma_deg = sigmas.rotation_deg;
   options.prior.position_sigma_mm = sigmas.position_mm;
+  // Every setting checked before colmap runs. The adjusters' errors start
+  // with the field's name; their flags have it after rig- or prior- (but
+  // --min-significance).
+  std::string error;
+  Require<OptionError>(colmap.Check(&error), error);
+  if (!options.rig.Check(&error)) {
+    throw OptionError(error.rfind("min-significance", 0) == 0 ? error
+                                                              : "rig-" + error);
+  }
+  if (!options.prior.Check(&error)) throw OptionError("prior-" + error);
 
   ReconstructionAdjuster adjuster;
   std::shared_ptr<RigRefinementRounds> rig_rounds;
@@ -123,25 +155,19 @@ void AddRefineCommand(CLI::App& app) {
                   "with a rig.yaml, prior without")
       ->check(CLI::IsMember({"auto", "colmap", "rig", "prior"}))
       ->capture_default_str();
-  cmd->add_option("--rounds", c.rounds,
-                  "Rounds of triangulation + adjustment (1: colmap naively)")
-      ->capture_default_str();
-  cmd->add_option("--first-round-max-error", c.first_round_max_error_px,
-                  "Reprojection threshold of the first triangulation, px "
-                  "(0: colmap's defaults)")
-      ->capture_default_str();
+  // The declared settings; the fields below have flags of their own (bare
+  // flags, an inverted one, one that sets three fields, and --text).
+  AddOptionFlags(
+      cmd, options.get(), "Refine options",
+      {"upright", "guided", "exhaustive", "reuse-matches",
+       "refine-focal-length", "output-format", "rig-refine-focal-length",
+       "rig-min-significance", "prior-refine-focal-length",
+       "prior-rotation-sigma-deg", "prior-position-sigma-mm"});
+  // The rig's significance threshold keeps its unprefixed --min-significance.
+  AddOptionFlags(cmd, &options->rig, "Refine options (rig)",
+                 AllNamesBut<RigBundleAdjustmentOptions>("min-significance"));
   cmd->add_flag("--exhaustive", c.pairs.exhaustive,
                 "Match every pair instead of the rig's neighbours");
-  cmd->add_option("--pan-neighbours", c.pairs.pan_neighbours,
-                  "Pan neighbours matched on each side")
-      ->capture_default_str();
-  cmd->add_option("--tilt-neighbours", c.pairs.tilt_neighbours,
-                  "Tilt rows matched above and below")
-      ->capture_default_str();
-  cmd->add_option("--nearest-views", c.prior_pairs.nearest,
-                  "Without a rig: images matched with each image (nearest "
-                  "prior viewing directions)")
-      ->capture_default_str();
   cmd->add_option("--priors", c.priors,
                   "Without a rig: the prior model (default: FOLDER/sparse)");
   cmd->add_option("--rotation-sigma", c.uncertainty.rotation_deg,
@@ -152,28 +178,14 @@ void AddRefineCommand(CLI::App& app) {
                   "Without a rig: prior centre standard deviation, in the "
                   "priors' units")
       ->capture_default_str();
-  cmd->add_option("--peak-threshold", c.features.peak_threshold,
-                  "SIFT peak threshold (colmap's default 0.0067)")
-      ->capture_default_str();
-  cmd->add_option("--max-features", c.features.max_num_features,
-                  "Most SIFT features per image")
-      ->capture_default_str();
   cmd->add_flag("!--rotated-features", c.features.upright,
                 "Orientation-invariant SIFT instead of upright features");
   cmd->add_flag("--guided", c.features.guided_matching,
                 "Epipolar-guided matching");
   cmd->add_flag("--reuse-matches", c.reuse_matches,
                 "Keep the features and matches already in FOLDER/colmap");
-  cmd->add_option("--min-significance", options->rig.min_significance_sigmas,
-                  "Rig refiner: keep the nominal rig unless some parameter "
-                  "moved by at least this many standard deviations (0: keep "
-                  "every change)")
-      ->capture_default_str();
   cmd->add_flag("--fix-focal", options->fix_focal,
                 "Hold the focal length at rig.yaml's");
-  cmd->add_option("--threads", c.features.num_threads,
-                  "Threads for colmap (-1: all)")
-      ->capture_default_str();
   cmd->add_option("--colmap", c.runner.executable,
                   "The colmap executable (a path or a name on PATH)")
       ->capture_default_str();

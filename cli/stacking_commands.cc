@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "core/error.h"
 #include "stacking/mask_folder.h"
 #include "stacking/stack_folder.h"
@@ -16,8 +17,6 @@ namespace {
 
 struct StackCommandOptions {
   std::string folder;
-  std::string model = "similarity";  // similarity | affine
-  std::string gain = "smooth";       // none | global | smooth
   bool no_align = false;
   StackFolderOptions stack;
 };
@@ -29,16 +28,6 @@ void FailIfAny(int failed, const char* what) {
 }
 
 void RunStack(StackCommandOptions c) {
-  Require<OptionError>(c.model == "similarity" || c.model == "affine",
-                       "--model ", c.model, ": use similarity or affine");
-  c.stack.view.align.model =
-      c.model == "affine" ? AlignModel::kAffine : AlignModel::kSimilarity;
-  Require<OptionError>(
-      c.gain == "none" || c.gain == "global" || c.gain == "smooth", "--gain ",
-      c.gain, ": use none, global or smooth");
-  c.stack.view.gain = c.gain == "none"     ? GainModel::kNone
-                      : c.gain == "global" ? GainModel::kGlobal
-                                           : GainModel::kSmooth;
   c.stack.view.align_slices = !c.no_align;
   std::string error;
   if (!c.stack.Check(&error)) throw OptionError("stack: " + error);
@@ -74,26 +63,12 @@ void AddStack(CLI::App& app) {
       "into images/NAME.png, with focus/NAME_index.png (sharpest slice) and "
       "stack.json (the slice each image is registered to)");
   cmd->add_option("folder", o->folder, "Specimen folder")->required();
-  cmd->add_option("--reference-slice", o->stack.reference_slice,
-                  "Slice the fused images are registered to (-1: rig.yaml's "
-                  "acquisition.reference_slice)")
-      ->capture_default_str();
-  cmd->add_option("--reuse-transforms", o->stack.reuse_views,
-                  "Estimate the per-slice transforms on this many views and "
-                  "reuse their median for all (same rail steps; much faster); "
-                  "0 aligns every view")
-      ->capture_default_str();
-  cmd->add_option("--model", o->model, "similarity or affine")
-      ->capture_default_str();
-  cmd->add_option("--gain", o->gain,
-                  "Photometric matching of the slices: none, global or smooth "
-                  "(a quadratic field: vignetting, flicker)")
-      ->capture_default_str();
+  // Every declared field of the stacking (stacking/stack_folder.h and the
+  // structs nested in it), but the two that the flags below set.
+  AddOptionFlags(cmd, &o->stack, "Stacking options",
+                 {"align-slices", "cache-slices"});
   cmd->add_flag("--no-align", o->no_align,
                 "The slices are registered already: do not align");
-  cmd->add_option("--slice-sigma", o->stack.view.fusion.slice_sigma,
-                  "Blend width around the sharpest slice, in slices")
-      ->capture_default_str();
   cmd->add_flag(
       "--stream", [o](int64_t) { o->stack.view.cache_slices = false; },
       "Re-read slices for the second pass instead of keeping them "
@@ -114,20 +89,7 @@ void AddMask(CLI::App& app) {
   cmd->add_option("folder", o->folder, "Specimen folder")->required();
   cmd->add_option("--empty-shot", o->empty_shot,
                   "Photograph of the empty background, same camera settings");
-  cmd->add_option("--seed-distance", o->mask.mask.seed_distance,
-                  "Colour distance (in noise sigmas) that seeds the specimen")
-      ->capture_default_str();
-  cmd->add_option("--grow-distance", o->mask.mask.grow_distance,
-                  "Colour distance through which the mask grows from a seed")
-      ->capture_default_str();
-  cmd->add_option("--background-degree", o->mask.mask.background.degree,
-                  "Degree of the background colour polynomial")
-      ->capture_default_str();
-  cmd->add_option("--haze-reach", o->mask.mask.haze_reach_px,
-                  "Pixels within which a part's defocus haze is peeled where "
-                  "parts at different depths meet (from the stack's slice "
-                  "map; 0: off)")
-      ->capture_default_str();
+  AddOptionFlags(cmd, &o->mask.mask, "Mask options");
   cmd->add_flag("--no-focus", o->no_focus,
                 "Ignore focus/NAME_focus.pfm, _clean.png and _index.png from "
                 "`ento3d stack`");

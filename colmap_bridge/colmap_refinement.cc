@@ -283,44 +283,84 @@ void FinishSummary(const RigUncertainty& uncertainty,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<ColmapFeatureOptions>* set) {
+  using O = ColmapFeatureOptions;
+  set->Add("peak-threshold", &O::peak_threshold,
+           "SIFT peak threshold (colmap's default 0.0067; lower finds more)")
+      .Above(0);
+  set->Add("upright", &O::upright,
+           "Upright SIFT features (false: orientation-invariant)");
+  set->Add("max-features", &O::max_num_features, "Most SIFT features per image")
+      .AtLeast(1);
+  set->Add("first-octave", &O::first_octave,
+           "First SIFT octave (-1: also the doubled image)")
+      .AtLeast(-1);
+  set->Add("num-octaves", &O::num_octaves, "SIFT octaves searched").AtLeast(1);
+  set->Add("guided", &O::guided_matching, "Epipolar-guided matching");
+  set->Add("max-match-error-px", &O::max_match_error_px,
+           "Largest epipolar error of a verified match, pixels")
+      .Above(0);
+  set->Add("threads", &O::num_threads, "Threads for colmap (-1: all)")
+      .AtLeast(-1);
+}
+
 bool ColmapFeatureOptions::Check(std::string* error) const {
-  if (!(peak_threshold > 0) || max_num_features < 1 || num_octaves < 1 ||
-      first_octave < -1 || !(max_match_error_px > 0) || num_threads == 0 ||
-      num_threads < -1) {
-    *error =
-        StrCat("ColmapFeatureOptions: peak_threshold (", peak_threshold,
-               "), max_num_features (", max_num_features, "), num_octaves (",
-               num_octaves, ") and max_match_error_px (", max_match_error_px,
-               ") must be positive, first_octave >= -1 (", first_octave,
-               ") and num_threads -1 or positive (", num_threads, ")");
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (num_threads == 0) {
+    *error = "threads = 0: use -1 (all cores) or a positive count";
     return false;
   }
   return true;
 }
 
+void DescribeOptions(OptionSet<ColmapRefineOptions>* set) {
+  using O = ColmapRefineOptions;
+  set->Include("colmap", &O::runner);
+  set->Include("", &O::features);
+  set->Include("", &O::pairs);
+  set->Include("", &O::prior_pairs);
+  set->Add("reuse-matches", &O::reuse_matches,
+           "Keep the features and matches already in FOLDER/colmap");
+  set->Add("rounds", &O::rounds,
+           "Rounds of triangulation + adjustment (1: colmap naively)")
+      .Range(1, 10);
+  set->Add("first-round-max-error", &O::first_round_max_error_px,
+           "Reprojection threshold of the first triangulation, px (0: "
+           "colmap's defaults)")
+      .AtLeast(0);
+  set->Add("refine-focal-length", &O::refine_focal_length,
+           "Colmap refiner: refine the focal length");
+  set->Add("refine-principal-point", &O::refine_principal_point,
+           "Colmap refiner: refine the principal point");
+  set->Add("refine-extra-params", &O::refine_extra_params,
+           "Colmap refiner: refine the distortion parameters");
+  set->Add("min-view-inliers", &O::min_view_inliers,
+           "Verified inliers under which a view is named as weak (excluded "
+           "without a point)")
+      .AtLeast(0);
+  set->Add("flag-sigmas", &O::flag_sigmas,
+           "Prior standard deviations a view must move to be flagged as "
+           "suspicious")
+      .Above(0);
+  set->Add("max-suspicious-fraction", &O::max_suspicious_fraction,
+           "Share of suspicious views above which the result is refused (1: "
+           "never)")
+      .Range(0, 1);
+  set->Add("align-to-priors", &O::align_to_priors,
+           "Similarity-align the result onto the prior camera centres");
+  set->AddChoice("output-format", &O::output_format, {"text", "binary"},
+                 "Format of the model written to FOLDER/sparse");
+}
+
 bool ColmapRefineOptions::Check(std::string* error) const {
+  // The declared ranges, the nested structs' included.
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (!runner.Check(error) || !features.Check(error) || !pairs.Check(error))
     return false;
-  if (rounds < 1 || rounds > 10) {
-    *error = StrCat("ColmapRefineOptions::rounds = ", rounds,
-                    "; use 1 (colmap run naively) to 10");
-    return false;
-  }
-  if (!prior_pairs.Check(error)) return false;
   if (!(uncertainty.rotation_deg > 0) || !(uncertainty.position_mm > 0)) {
-    *error = StrCat("ColmapRefineOptions::uncertainty: rotation_deg (",
-                    uncertainty.rotation_deg, ") and position_mm (",
-                    uncertainty.position_mm, ") must be positive");
-    return false;
-  }
-  if (first_round_max_error_px < 0 || min_view_inliers < 0 ||
-      !(flag_sigmas > 0) || !(max_suspicious_fraction >= 0) ||
-      max_suspicious_fraction > 1) {
-    *error = StrCat("ColmapRefineOptions: first_round_max_error_px (",
-                    first_round_max_error_px, ") and min_view_inliers (",
-                    min_view_inliers, ") must be >= 0, flag_sigmas (",
-                    flag_sigmas, ") positive, max_suspicious_fraction (",
-                    max_suspicious_fraction, ") in [0, 1]");
+    *error = StrCat("rotation-sigma = ", uncertainty.rotation_deg,
+                    ", position-sigma = ", uncertainty.position_mm,
+                    ": the priors' standard deviations must be > 0");
     return false;
   }
   if (refiner_name.empty()) {

@@ -26,6 +26,7 @@
 #include "colmap_bridge/model_io.h"
 #include "colmap_bridge/prior_pairs.h"
 #include "colmap_bridge/rig_pairs.h"
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 #include "core/rig_model.h"
 
@@ -53,6 +54,10 @@ struct ColmapFeatureOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of `ento3d
+// refine`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<ColmapFeatureOptions>* set);
 
 struct ColmapRefineOptions {
   ColmapRunnerOptions runner;
@@ -100,6 +105,12 @@ struct ColmapRefineOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of `ento3d
+// refine`, its rig.yaml keys and its ranges, the nested structs' included
+// (priors, uncertainty and refiner_name are not declared: a path, rig.yaml's
+// own section and the command's --refiner).
+void DescribeOptions(OptionSet<ColmapRefineOptions>* set);
 
 // Replaces colmap's bundle_adjuster in each round: adjusts the poses,
 // camera and points of the triangulated model in place and returns a

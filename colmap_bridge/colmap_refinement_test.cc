@@ -135,7 +135,7 @@ TEST(ColmapRefinement, BadOptionsAndMissingColmapAreClearErrors) {
   options = ColmapRefineOptions{};
   options.features.peak_threshold = -1;
   EXPECT_FALSE(options.Check(&error));
-  EXPECT_NE(error.find("peak_threshold"), std::string::npos);
+  EXPECT_NE(error.find("peak-threshold"), std::string::npos);
 
   const fs::path dir = testing::FreshTempDir("refine_no_colmap");
   SaveRigConfig(RigConfig{}, dir / "rig.yaml");

@@ -13,7 +13,14 @@ namespace fs = std::filesystem;
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<ColmapRunnerOptions>* set) {
+  set->Add("log-tail-lines", &ColmapRunnerOptions::log_tail_lines,
+           "Lines of a failed colmap step's log quoted in the error")
+      .AtLeast(0);
+}
+
 bool ColmapRunnerOptions::Check(std::string* error) const {
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (executable.empty()) {
     *error = "ColmapRunnerOptions::executable is empty";
     return false;
@@ -24,11 +31,6 @@ bool ColmapRunnerOptions::Check(std::string* error) const {
                       "\" is not NAME=value");
       return false;
     }
-  }
-  if (log_tail_lines < 0) {
-    *error = StrCat("ColmapRunnerOptions::log_tail_lines = ", log_tail_lines,
-                    "; must be >= 0");
-    return false;
   }
   return true;
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_set.h"
 #include "core/subprocess.h"  // FindExecutable
 
 namespace ento3d {
@@ -25,6 +26,11 @@ struct ColmapRunnerOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of `ento3d
+// refine` and its rig.yaml keys (log_tail_lines; the executable and the
+// environment are not declared).
+void DescribeOptions(OptionSet<ColmapRunnerOptions>* set);
 
 // What one run did.
 struct ColmapRunSummary {

@@ -8,14 +8,21 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<PriorPairOptions>* set) {
+  using O = PriorPairOptions;
+  set->Add("nearest-views", &O::nearest,
+           "Without a rig: images matched with each image (nearest prior "
+           "viewing directions)")
+      .AtLeast(1);
+  set->Add("max-angle-deg", &O::max_angle_deg,
+           "Without a rig: largest angle between two images' viewing "
+           "directions for them to be matched, degrees")
+      .Above(0)
+      .AtMost(180);
+}
+
 bool PriorPairOptions::Check(std::string* error) const {
-  if (nearest < 1 || !(max_angle_deg > 0 && max_angle_deg <= 180)) {
-    *error = StrCat("PriorPairOptions: nearest (", nearest,
-                    ") must be >= 1 and max_angle_deg (", max_angle_deg,
-                    ") in (0, 180]");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::vector<std::pair<std::string, std::string>> NearestViewPairs(

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 
 namespace ento3d {
@@ -22,6 +23,10 @@ struct PriorPairOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of `ento3d
+// refine`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<PriorPairOptions>* set);
 
 // Name pairs of `model`'s images, each once, the lower image id first,
 // sorted by ids. Only images named in `names` take part (the database's

@@ -9,19 +9,29 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<RigPairOptions>* set) {
+  using O = RigPairOptions;
+  set->Add("pan-neighbours", &O::pan_neighbours,
+           "Pan neighbours matched on each side at the same tilt (1: only "
+           "the next pan)")
+      .AtLeast(0);
+  set->Add("cross-tilt-pan-neighbours", &O::cross_tilt_pan_neighbours,
+           "Pan neighbours matched on each side at the adjacent tilts (0: "
+           "only the view at the same pan)")
+      .AtLeast(0);
+  set->Add("tilt-neighbours", &O::tilt_neighbours,
+           "Tilt rows matched above and below")
+      .AtLeast(0);
+  set->Add("exhaustive", &O::exhaustive,
+           "Match every pair instead of the rig's neighbours");
+}
+
 bool RigPairOptions::Check(std::string* error) const {
-  if (pan_neighbours < 0 || cross_tilt_pan_neighbours < 0 ||
-      tilt_neighbours < 0) {
-    *error =
-        StrCat("RigPairOptions: pan_neighbours (", pan_neighbours,
-               "), cross_tilt_pan_neighbours (", cross_tilt_pan_neighbours,
-               ") and tilt_neighbours (", tilt_neighbours, ") must be >= 0");
-    return false;
-  }
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (!exhaustive && pan_neighbours == 0 && tilt_neighbours == 0) {
     *error =
-        "RigPairOptions: pan_neighbours and tilt_neighbours are both 0, so "
-        "no pair would be matched";
+        "pan-neighbours and tilt-neighbours are both 0, so no pair would be "
+        "matched (match more neighbours, or exhaustively)";
     return false;
   }
   return true;

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/option_set.h"
 #include "core/rig_model.h"
 
 namespace ento3d {
@@ -27,6 +28,10 @@ struct RigPairOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of `ento3d
+// refine`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<RigPairOptions>* set);
 
 // Name pairs, each once with the lower view index first, in view order.
 // `names[i]` is the image name of `views[i]`; views not in `views` are

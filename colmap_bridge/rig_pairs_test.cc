@@ -89,7 +89,7 @@ TEST(RigPairs, ExhaustiveListsEveryPairAndBadOptionsAreRefused) {
   bad.pan_neighbours = -1;
   std::string error;
   EXPECT_FALSE(bad.Check(&error));
-  EXPECT_NE(error.find("pan_neighbours"), std::string::npos);
+  EXPECT_NE(error.find("pan-neighbours"), std::string::npos);
   EXPECT_THROW(RigNeighbourPairs(plan.rig.config().acquisition, plan.views,
                                  plan.names, bad),
                OptionError);

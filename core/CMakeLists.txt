@@ -9,6 +9,7 @@ add_library(ento3d_core
   image_io.cc
   logging.cc
   mesh_topology.cc
+  option_set.cc
   ply_io.cc
   point_cloud.cc
   principal_axes.cc
@@ -19,6 +20,7 @@ add_library(ento3d_core
   rigid3.cc
   subprocess.cc
 )
+ento3d_check_alignment(ento3d_core)
 target_include_directories(ento3d_core PUBLIC
   ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/include)
@@ -28,6 +30,6 @@ target_link_libraries(ento3d_core
 
 foreach(name atomic_file camera_models progress reconstruction rig_config
              rig_model rigid3 ply_io image_io point_cloud principal_axes subprocess
-             mesh_topology)
+             mesh_topology option_set)
   ento3d_add_test(core ${name} SOURCES ${name}_test.cc LIBS ento3d_core)
 endforeach()

@@ -48,7 +48,7 @@ TEST(DaisyOptions, DefaultsArePaperValues) {
   DaisyOptions bad;
   bad.rings = 0;
   EXPECT_FALSE(bad.Check(&error));
-  EXPECT_NE(error.find("DaisyOptions::rings = 0"), std::string::npos) << error;
+  EXPECT_EQ(error, "rings = 0: must be >= 1");
 }
 
 TEST(DaisyGrid, RingsAreRoundedCircles) {

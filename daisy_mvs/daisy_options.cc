@@ -1,8 +1,7 @@
 #include "daisy_mvs/daisy_options.h"
 
+#include <algorithm>
 #include <cmath>
-
-#include "core/error.h"
 
 namespace ento3d {
 
@@ -18,37 +17,36 @@ int DaisyOptions::SupportRadius() const {
          KernelRadius(pre_smoothing_sigma);
 }
 
+void DescribeOptions(OptionSet<DaisyOptions>* set) {
+  using O = DaisyOptions;
+  set->Add("radius", &O::radius,
+           "Radius of the DAISY descriptor's outermost ring, in pixels")
+      .AtLeast(1);
+  set->Add("rings", &O::rings, "Rings of histograms around the centre (Q)")
+      .AtLeast(1);
+  set->Add("ring-samples", &O::ring_samples, "Histograms on each ring (T)")
+      .AtLeast(1);
+  set->Add("orientations", &O::orientations,
+           "Gradient orientation bins of each histogram (H)")
+      .Range(2, 32);
+  set->Add("pre-smoothing-sigma", &O::pre_smoothing_sigma,
+           "Sigma of the Gaussian blur before the gradients, in pixels (0 = "
+           "off)")
+      .AtLeast(0);
+  set->Add("kernel-truncation", &O::kernel_truncation,
+           "Gaussian kernels are cut off at this many sigmas")
+      .AtLeast(1);
+  set->Add("min-histogram-norm", &O::min_histogram_norm,
+           "Histograms with a smaller L2 norm are left at zero (flat regions)")
+      .AtLeast(0);
+  set->Add("tile-size", &O::tile_size,
+           "Side of the square tiles dense descriptors are computed in, in "
+           "pixels (bounds memory)")
+      .AtLeast(16);
+}
+
 bool DaisyOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    *error = "DaisyOptions::" + what;
-    return false;
-  };
-  if (radius < 1)
-    return fail(
-        StrCat("radius = ", radius, ". Violated constraint: radius >= 1"));
-  if (rings < 1)
-    return fail(StrCat("rings = ", rings, ". Violated constraint: rings >= 1"));
-  if (ring_samples < 1) {
-    return fail(StrCat("ring_samples = ", ring_samples,
-                       ". Violated constraint: ring_samples >= 1"));
-  }
-  if (orientations < 2 || orientations > 32) {
-    return fail(StrCat("orientations = ", orientations,
-                       ". Violated constraint: 2 <= orientations <= 32"));
-  }
-  if (pre_smoothing_sigma < 0) {
-    return fail(StrCat("pre_smoothing_sigma = ", pre_smoothing_sigma,
-                       ". Violated constraint: pre_smoothing_sigma >= 0"));
-  }
-  if (!(kernel_truncation >= 1.0)) {
-    return fail(StrCat("kernel_truncation = ", kernel_truncation,
-                       ". Violated constraint: kernel_truncation >= 1"));
-  }
-  if (tile_size < 16) {
-    return fail(StrCat("tile_size = ", tile_size,
-                       ". Violated constraint: tile_size >= 16"));
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 }  // namespace ento3d

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct DaisyOptions {
@@ -48,5 +50,10 @@ struct DaisyOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the `daisy-*` flags of
+// `ento3d densify` (through DaisyMvsOptions), their rig.yaml keys and their
+// ranges.
+void DescribeOptions(OptionSet<DaisyOptions>* set);
 
 }  // namespace ento3d

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "core/option_set.h"
 #include "daisy_mvs/daisy_options.h"
 
 namespace ento3d {
@@ -173,5 +174,10 @@ struct DaisyMvsOptions {
   // under the same fingerprint. A new matching option must be added here.
   std::string MatchingFingerprint() const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// densify` and the bench programs, their rig.yaml keys and their ranges.
+// bounding_sphere_centre (an array) is not declared.
+void DescribeOptions(OptionSet<DaisyMvsOptions>* set);
 
 }  // namespace ento3d

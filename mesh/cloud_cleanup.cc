@@ -187,41 +187,61 @@ void OrientTowardCameras(const std::vector<Eigen::Vector3d>& centres,
 
 std::string internal::PclVersion() { return PCL_VERSION_PRETTY; }
 
+void DescribeOptions(OptionSet<CloudCleanupOptions>* set) {
+  using O = CloudCleanupOptions;
+  set->Add("voxel", &O::voxel_size_mm,
+           "Voxel size in mm for down-sampling (0: none)")
+      .AtLeast(0);
+  set->Add("outlier-k", &O::statistical_k,
+           "Neighbours of the statistical outlier removal (0: off)")
+      .AtLeast(0);
+  set->Add("outlier-std", &O::statistical_std_ratio,
+           "Standard deviations beyond which a point is an outlier")
+      .Above(0);
+  set->Add("outlier-local", &O::statistical_local_ratio,
+           "Keep a rejected point whose mean neighbour distance is at most "
+           "this multiple of its neighbours' (sparse but regular surface; 0: "
+           "the global test alone)")
+      .AtLeast(0);
+  set->Add("radius", &O::radius_mm,
+           "Radius outlier removal: radius in mm (0: off)")
+      .AtLeast(0);
+  set->Add("radius-neighbours", &O::radius_min_neighbours,
+           "Radius outlier removal: neighbours needed within the radius")
+      .AtLeast(1);
+  set->Add("smooth-k", &O::smooth_k,
+           "Jet smoothing: move each point onto the quadric through this "
+           "many neighbours before meshing (0: off; else at least 6)")
+      .AtLeast(0);
+  set->Add("smooth-robust", &O::smooth_robust_rounds,
+           "Jet smoothing: robust refits that ignore points off the surface "
+           "(0: plain least squares)")
+      .AtLeast(0);
+  set->Add("smooth-spatial-sigma", &O::smooth_spatial_sigma,
+           "Jet smoothing: Gaussian weight of the neighbours, sigma in "
+           "median neighbour distances (0: all alike)")
+      .AtLeast(0);
+  set->Add("normal-k", &O::normal_k,
+           "Neighbours used to estimate normals where the cloud has none")
+      .AtLeast(3);
+  set->Add("recompute-normals", &O::recompute_normals,
+           "Estimate normals even when the cloud has them");
+  set->Add("orientation-k", &O::orientation_k,
+           "Neighbours of the minimum-spanning-tree normal orientation "
+           "(without camera centres)")
+      .AtLeast(2);
+  set->Add("num-threads", &O::num_threads,
+           "Threads of the clean-up's OpenMP steps (0: all)")
+      .AtLeast(0);
+}
+
 bool CloudCleanupOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    *error = "CloudCleanupOptions::" + what;
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (smooth_k != 0 && smooth_k < 6) {
+    *error = StrCat("smooth-k = ", smooth_k,
+                    ": must be 0 (off) or >= 6 (a quadric's coefficients)");
     return false;
-  };
-  if (!(voxel_size_mm >= 0.0) || !std::isfinite(voxel_size_mm))
-    return fail(StrCat("voxel_size_mm = ", voxel_size_mm, ": must be >= 0"));
-  if (statistical_k < 0)
-    return fail(StrCat("statistical_k = ", statistical_k, ": must be >= 0"));
-  if (!(statistical_std_ratio > 0.0))
-    return fail(StrCat("statistical_std_ratio = ", statistical_std_ratio,
-                       ": must be > 0"));
-  if (!(statistical_local_ratio >= 0.0))
-    return fail(StrCat("statistical_local_ratio = ", statistical_local_ratio,
-                       ": must be >= 0"));
-  if (!(radius_mm >= 0.0))
-    return fail(StrCat("radius_mm = ", radius_mm, ": must be >= 0"));
-  if (radius_min_neighbours < 1)
-    return fail(StrCat("radius_min_neighbours = ", radius_min_neighbours,
-                       ": must be >= 1"));
-  if (normal_k < 3)
-    return fail(StrCat("normal_k = ", normal_k, ": must be >= 3"));
-  if (orientation_k < 2)
-    return fail(StrCat("orientation_k = ", orientation_k, ": must be >= 2"));
-  if (smooth_k != 0 && smooth_k < 6)
-    return fail(StrCat("smooth_k = ", smooth_k,
-                       ": must be 0 (off) or >= 6 (a quadric's coefficients)"));
-  if (smooth_robust_rounds < 0)
-    return fail(StrCat("smooth_robust_rounds = ", smooth_robust_rounds,
-                       ": must be >= 0"));
-  if (!(smooth_spatial_sigma >= 0.0) || !std::isfinite(smooth_spatial_sigma))
-    return fail(StrCat("smooth_spatial_sigma = ", smooth_spatial_sigma,
-                       ": must be >= 0 (0: uniform weights)"));
-  if (num_threads < 0)
-    return fail(StrCat("num_threads = ", num_threads, ": must be >= 0"));
+  }
   return true;
 }
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 
 namespace ento3d {
@@ -59,6 +60,10 @@ struct CloudCleanupOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the clean-up flags of `ento3d
+// mesh` and their ranges.
+void DescribeOptions(OptionSet<CloudCleanupOptions>* set);
 
 struct CloudCleanupSummary {
   size_t input_points = 0;

@@ -218,7 +218,7 @@ TEST(CloudCleanup, BadInputGivesClearErrors) {
   bad.voxel_size_mm = -1;
   std::string error;
   EXPECT_FALSE(bad.Check(&error));
-  EXPECT_NE(error.find("voxel_size_mm"), std::string::npos);
+  EXPECT_NE(error.find("voxel"), std::string::npos);
   EXPECT_THROW(CleanCloud(with_nan, bad, {}, &summary), OptionError);
 }
 

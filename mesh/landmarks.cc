@@ -92,20 +92,22 @@ Eigen::Vector3d Dlt(const std::vector<View>& views) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<TriangulationOptions>* set) {
+  using O = TriangulationOptions;
+  set->Add("pixel-sigma", &O::pixel_sigma,
+           "Standard deviation of a clicked pixel, pixels")
+      .Above(0);
+  set->Add("max-iterations", &O::max_iterations,
+           "Gauss-Newton iterations of a pixel landmark after the DLT")
+      .AtLeast(0);
+  set->Add("max-reprojection-error-px", &O::max_reprojection_error_px,
+           "Reprojection error, pixels, above which a pixel landmark fails")
+      .Above(0);
+}
+
 bool TriangulationOptions::Check(std::string* error) const {
-  if (!(pixel_sigma > 0.0)) {
-    *error = StrCat("TriangulationOptions::pixel_sigma = ", pixel_sigma,
-                    ": must be > 0");
-    return false;
-  }
-  if (max_iterations < 0 || !(max_reprojection_error_px > 0.0)) {
-    *error =
-        StrCat("TriangulationOptions: max_iterations = ", max_iterations,
-               " and max_reprojection_error_px = ", max_reprojection_error_px,
-               " must be >= 0 and > 0");
-    return false;
-  }
-  return true;
+  // Each field's range is all there is to check.
+  return CheckDeclaredRanges(*this, error);
 }
 
 TriangulatedPoint TriangulateLandmark(

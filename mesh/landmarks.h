@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 
 namespace ento3d {
@@ -35,6 +36,10 @@ struct TriangulationOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d measure`
+// and their ranges.
+void DescribeOptions(OptionSet<TriangulationOptions>* set);
 
 struct TriangulatedPoint {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();

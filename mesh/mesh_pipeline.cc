@@ -191,17 +191,31 @@ json OptionsJson(const MeshPipelineOptions& o) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<MeshPipelineOptions>* set) {
+  using O = MeshPipelineOptions;
+  // The steps' fields keep the flag names `ento3d mesh` always had, so they
+  // come in without a prefix; the colour's get "colour-".
+  set->Include("", &O::cleanup);
+  set->Add("no-clean", &O::skip_cleanup,
+           "Skip the clean-up (the cloud is clean and has oriented normals)");
+  set->Include("", &O::surface);
+  set->Include("", &O::repair);
+  set->Include("", &O::smoothing);
+  set->Include("", &O::simplify);
+  set->Include("colour", &O::colour);
+  set->Add("web-budget-bytes", &O::web_budget_bytes,
+           "Size budget of mesh.glb, bytes (the web mesh is decimated to fit)")
+      .AtLeast(4096);
+  set->Add("write-obj", &O::write_obj, "Write mesh.obj and mesh.mtl");
+  set->Add("write-stl", &O::write_stl, "Write mesh.stl");
+  set->Add("write-glb", &O::write_glb, "Write mesh.glb (the web mesh)");
+}
+
 bool MeshPipelineOptions::Check(std::string* error) const {
-  if (!cleanup.Check(error) || !surface.Check(error) || !repair.Check(error) ||
-      !smoothing.Check(error) || !simplify.Check(error) || !colour.Check(error))
-    return false;
-  if (web_budget_bytes < 4096) {
-    *error =
-        StrCat("MeshPipelineOptions::web_budget_bytes = ", web_budget_bytes,
-               ": must be at least 4096");
-    return false;
-  }
-  return true;
+  // The declared ranges, the steps' included; then what relates their fields.
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  return cleanup.Check(error) && surface.Check(error) && repair.Check(error) &&
+         smoothing.Check(error) && simplify.Check(error) && colour.Check(error);
 }
 
 size_t WebFaceBudget(const TriangleMesh& mesh, size_t budget_bytes) {

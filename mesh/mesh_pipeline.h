@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/mesh_topology.h"
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 #include "mesh/cloud_cleanup.h"
 #include "mesh/mesh_repair.h"
@@ -44,6 +45,10 @@ struct MeshPipelineOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d mesh`,
+// its rig.yaml keys and its ranges (the nested structs' included).
+void DescribeOptions(OptionSet<MeshPipelineOptions>* set);
 
 struct MeshPipelineSummary {
   CloudCleanupSummary cleanup;

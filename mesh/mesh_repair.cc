@@ -230,23 +230,27 @@ std::set<Point3> SeenFromBehind(const std::map<Point3, Vector3>& normals,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<MeshRepairOptions>* set) {
+  using O = MeshRepairOptions;
+  set->Add("min-component-fraction", &O::min_component_fraction,
+           "Remove pieces with fewer faces than this share of the largest "
+           "(0: keep all)")
+      .Range(0, 1);
+  set->Add("hole-edges", &O::max_hole_edges,
+           "Fill holes bounded by at most this many edges (0: none)")
+      .AtLeast(0);
+  set->Add("remove-self-intersections", &O::remove_self_intersections,
+           "Remove self-intersecting faces and refill the holes");
+  set->Add("close", &O::close_max_hole_fraction,
+           "Close the surface: make wings (sheets seen from both sides) "
+           "two-sided and fill holes at most this fraction of the "
+           "bounding-box diagonal across (0: leave open)")
+      .AtLeast(0);
+}
+
 bool MeshRepairOptions::Check(std::string* error) const {
-  if (!(min_component_fraction >= 0.0 && min_component_fraction <= 1.0)) {
-    *error = StrCat("MeshRepairOptions::min_component_fraction = ",
-                    min_component_fraction, ": must be in [0, 1]");
-    return false;
-  }
-  if (max_hole_edges < 0) {
-    *error = StrCat("MeshRepairOptions::max_hole_edges = ", max_hole_edges,
-                    ": must be >= 0");
-    return false;
-  }
-  if (!(close_max_hole_fraction >= 0.0)) {
-    *error = StrCat("MeshRepairOptions::close_max_hole_fraction = ",
-                    close_max_hole_fraction, ": must be >= 0");
-    return false;
-  }
-  return true;
+  // Each field's range is all there is to check.
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::string MeshRepairSummary::Report() const {

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 
 namespace ento3d {
@@ -33,6 +34,10 @@ struct MeshRepairOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the repair flags of `ento3d
+// mesh` and their ranges.
+void DescribeOptions(OptionSet<MeshRepairOptions>* set);
 
 struct MeshRepairSummary {
   size_t input_faces = 0;

@@ -36,13 +36,19 @@ struct StopPredicate {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<MeshSimplifyOptions>* set) {
+  using O = MeshSimplifyOptions;
+  set->Add("target-faces", &O::target_faces,
+           "Decimate the mesh to at most this many faces (0: keep)");
+  set->Add("max-error", &O::max_error_mm,
+           "Decimate while the error stays below this many mm (0: no "
+           "decimation by error)")
+      .AtLeast(0);
+}
+
 bool MeshSimplifyOptions::Check(std::string* error) const {
-  if (!(max_error_mm >= 0.0) || !std::isfinite(max_error_mm)) {
-    *error = StrCat("MeshSimplifyOptions::max_error_mm = ", max_error_mm,
-                    ": must be finite and >= 0");
-    return false;
-  }
-  return true;
+  // Each field's range is all there is to check.
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::string MeshSimplifySummary::Report() const {

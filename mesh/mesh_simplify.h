@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 
 namespace ento3d {
@@ -20,6 +21,10 @@ struct MeshSimplifyOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the decimation flags of
+// `ento3d mesh` and their ranges.
+void DescribeOptions(OptionSet<MeshSimplifyOptions>* set);
 
 struct MeshSimplifySummary {
   size_t input_faces = 0;

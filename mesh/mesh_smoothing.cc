@@ -10,17 +10,28 @@
 #include "core/mesh_topology.h"
 
 namespace ento3d {
+void DescribeOptions(OptionSet<MeshSmoothingOptions>* set) {
+  using O = MeshSmoothingOptions;
+  set->Add("mesh-smooth", &O::iterations,
+           "Taubin smoothing of the repaired mesh: iterations, each a "
+           "shrinking and an inflating step (0: off)")
+      .AtLeast(0);
+  set->Add("mesh-smooth-lambda", &O::lambda,
+           "Taubin smoothing: weight of the shrinking step")
+      .Above(0)
+      .Below(1);
+  set->Add("mesh-smooth-mu", &O::mu,
+           "Taubin smoothing: weight of the inflating step (negative, larger "
+           "in size than mesh-smooth-lambda)")
+      .Above(-1)
+      .Below(0);
+}
+
 bool MeshSmoothingOptions::Check(std::string* error) const {
-  if (iterations < 0) {
-    *error = "mesh smoothing: iterations must be >= 0";
-    return false;
-  }
-  if (!(lambda > 0.0 && lambda < 1.0)) {
-    *error = "mesh smoothing: lambda must be in (0, 1)";
-    return false;
-  }
-  if (!(mu < 0.0 && -mu > lambda && -mu < 1.0)) {
-    *error = "mesh smoothing: mu must be negative, with lambda < -mu < 1";
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (!(-mu > lambda)) {
+    *error = StrCat("mesh-smooth-lambda = ", lambda, ", mesh-smooth-mu = ", mu,
+                    ": need mesh-smooth-lambda < -mesh-smooth-mu");
     return false;
   }
   return true;

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 
 namespace ento3d {
@@ -24,6 +25,10 @@ struct MeshSmoothingOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the smoothing flags of `ento3d
+// mesh` and their ranges.
+void DescribeOptions(OptionSet<MeshSmoothingOptions>* set);
 
 struct MeshSmoothingSummary {
   int iterations = 0;

@@ -1,5 +1,8 @@
 #include "mesh/mesh_pipeline.h"
 
+#include <set>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -201,6 +204,37 @@ TEST(VertexColour, OccludedVerticesTakeNoColourFromTheView) {
   }
   images[2] = cv::Mat(10, 10, CV_8UC3);
   EXPECT_THROW(ColourFromViews(scene, images, {}, &mesh, &summary), Error);
+}
+
+// The declared options (the flags of `ento3d mesh`): every field once, under
+// a name of its own; the flag names rig.yaml files use are kept; the
+// defaults pass; an error names the flag.
+TEST(MeshPipelineOptions, DeclaredOncePerFieldWithTheFlagNames) {
+  const OptionSet<MeshPipelineOptions> set =
+      DeclaredOptions<MeshPipelineOptions>();
+  std::set<std::string> names;
+  for (const OptionField& field : set.fields())
+    EXPECT_TRUE(names.insert(field.name).second) << field.name;
+  EXPECT_EQ(names.size(), 44u);
+  for (const char* flag :
+       {"voxel",          "outlier-k",        "outlier-std",
+        "outlier-local",  "radius",           "radius-neighbours",
+        "smooth-k",       "smooth-robust",    "recompute-normals",
+        "no-clean",       "method",           "trim",
+        "poisson-radius", "poisson-distance", "af-max-edge",
+        "af-stop-after",  "hole-edges",       "close",
+        "mesh-smooth",    "target-faces",     "max-error"})
+    EXPECT_EQ(names.count(flag), 1u) << flag;
+  std::string error;
+  EXPECT_TRUE(MeshPipelineOptions{}.Check(&error)) << error;
+  MeshPipelineOptions bad;
+  bad.colour.max_views = 0;
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_NE(error.find("colour-max-views = 0"), std::string::npos) << error;
+  bad = MeshPipelineOptions{};
+  bad.smoothing.mu = -0.4;  // |mu| must exceed lambda = 0.5
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_NE(error.find("mesh-smooth-mu"), std::string::npos) << error;
 }
 
 }  // namespace

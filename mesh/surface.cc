@@ -70,44 +70,73 @@ SurfaceMethod ParseSurfaceMethod(const std::string& name) {
                            "hybrid"));
 }
 
+void DescribeOptions(OptionSet<SurfaceOptions>* set) {
+  using O = SurfaceOptions;
+  set->AddChoice("method", &O::method, {"poisson", "advancing-front", "hybrid"},
+                 "poisson (closed, trimmed far from the points), "
+                 "advancing-front (interpolating; keeps thin legs thin) or "
+                 "hybrid (Poisson body, advancing-front legs and antennae)");
+  set->Add("spacing-k", &O::spacing_k,
+           "Neighbours defining the average point spacing that scales the "
+           "surface criteria")
+      .AtLeast(1);
+  set->Add("poisson-angle-deg", &O::poisson_angle_deg,
+           "Poisson: smallest triangle angle, degrees (the mesher may not "
+           "terminate above 30)")
+      .Above(0)
+      .AtMost(30);
+  set->Add("poisson-radius", &O::poisson_radius,
+           "Poisson: largest triangle size, in point spacings (smaller: finer "
+           "mesh, finer colours)")
+      .Above(0);
+  set->Add("poisson-distance", &O::poisson_distance,
+           "Poisson: surface approximation error, in point spacings")
+      .Above(0);
+  set->Add("trim", &O::trim_factor,
+           "Poisson: remove faces farther than this many point spacings from "
+           "the cloud (0: keep all)")
+      .AtLeast(0);
+  set->Add("af-radius-ratio-bound", &O::af_radius_ratio_bound,
+           "Advancing front: radius-ratio bound of candidate triangles")
+      .Above(0);
+  set->Add("af-beta", &O::af_beta,
+           "Advancing front: largest dihedral angle between neighbouring "
+           "triangles, radians")
+      .Above(0)
+      .Below(M_PI);
+  set->Add("af-max-edge", &O::af_max_edge_factor,
+           "Advancing front: longest triangle edge, in point spacings (0: no "
+           "limit; larger bridges gaps between legs)")
+      .AtLeast(0);
+  set->Add("af-stop-after", &O::af_stop_after_small_components,
+           "Advancing front: stop seeding new pieces after this many in a row "
+           "stayed under af-small-component-fraction of the largest (noise "
+           "islands; 0: seed until nothing is left)")
+      .AtLeast(0);
+  set->Add("af-small-component-fraction", &O::af_small_component_fraction,
+           "Advancing front: share of the largest piece's faces under which "
+           "a new piece is small")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("hybrid-unexplained-factor", &O::hybrid_unexplained_factor,
+           "Hybrid: point spacings from the Poisson surface beyond which a "
+           "point is unexplained")
+      .Above(0);
+  set->Add("hybrid-region-factor", &O::hybrid_region_factor,
+           "Hybrid: point spacings around unexplained points re-meshed by "
+           "advancing front (at least hybrid-unexplained-factor)")
+      .Above(0);
+}
+
 bool SurfaceOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    *error = "SurfaceOptions::" + what;
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (hybrid_region_factor < hybrid_unexplained_factor) {
+    *error = StrCat("hybrid-unexplained-factor = ", hybrid_unexplained_factor,
+                    ", hybrid-region-factor = ", hybrid_region_factor,
+                    ": need hybrid-unexplained-factor <= "
+                    "hybrid-region-factor");
     return false;
-  };
-  if (spacing_k < 1) return fail(StrCat("spacing_k = ", spacing_k, ": >= 1"));
-  if (!(poisson_angle_deg > 0.0 && poisson_angle_deg <= 30.0))
-    return fail(StrCat("poisson_angle_deg = ", poisson_angle_deg,
-                       ": must be in (0, 30] (the mesher may not terminate "
-                       "above 30)"));
-  if (!(poisson_radius > 0.0))
-    return fail(StrCat("poisson_radius = ", poisson_radius, ": must be > 0"));
-  if (!(poisson_distance > 0.0))
-    return fail(
-        StrCat("poisson_distance = ", poisson_distance, ": must be > 0"));
-  if (!(trim_factor >= 0.0))
-    return fail(StrCat("trim_factor = ", trim_factor, ": must be >= 0"));
-  if (!(af_radius_ratio_bound > 0.0))
-    return fail(StrCat("af_radius_ratio_bound = ", af_radius_ratio_bound,
-                       ": must be > 0"));
-  if (!(af_beta > 0.0 && af_beta < M_PI))
-    return fail(StrCat("af_beta = ", af_beta, ": must be in (0, pi)"));
-  if (!(af_max_edge_factor >= 0.0))
-    return fail(
-        StrCat("af_max_edge_factor = ", af_max_edge_factor, ": must be >= 0"));
-  if (af_stop_after_small_components < 0)
-    return fail(StrCat("af_stop_after_small_components = ",
-                       af_stop_after_small_components, ": must be >= 0"));
-  if (!(af_small_component_fraction >= 0.0 &&
-        af_small_component_fraction < 1.0))
-    return fail(StrCat("af_small_component_fraction = ",
-                       af_small_component_fraction, ": must be in [0, 1)"));
-  if (!(hybrid_unexplained_factor > 0.0 &&
-        hybrid_region_factor >= hybrid_unexplained_factor))
-    return fail(
-        StrCat("hybrid_unexplained_factor = ", hybrid_unexplained_factor,
-               ", hybrid_region_factor = ", hybrid_region_factor,
-               ": need 0 < unexplained <= region"));
+  }
   return true;
 }
 

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 
 namespace ento3d {
@@ -61,6 +62,10 @@ struct SurfaceOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the surface flags of `ento3d
+// mesh` and their ranges.
+void DescribeOptions(OptionSet<SurfaceOptions>* set);
 
 struct SurfaceSummary {
   std::string method;

@@ -184,28 +184,28 @@ size_t FillUncoloured(const std::vector<char>& coloured, TriangleMesh* mesh) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<VertexColourOptions>* set) {
+  using O = VertexColourOptions;
+  set->Add("max-views", &O::max_views,
+           "Views blended per vertex (the best-facing ones that see it)")
+      .Range(1, kMaxBlend);
+  set->Add("max-angle-deg", &O::max_angle_deg,
+           "Views more than this many degrees from the vertex normal are not "
+           "used")
+      .Above(0)
+      .AtMost(90);
+  set->Add("depth-tolerance", &O::depth_tolerance,
+           "A vertex is occluded in a view when it lies deeper than the "
+           "rasterised depth by more than this share of the depth")
+      .AtLeast(0);
+  set->Add("max-depth-buffer-side", &O::max_depth_buffer_side,
+           "Longest side of the occlusion depth buffers, pixels")
+      .AtLeast(16);
+}
+
 bool VertexColourOptions::Check(std::string* error) const {
-  if (max_views < 1 || max_views > kMaxBlend) {
-    *error = StrCat("VertexColourOptions::max_views = ", max_views,
-                    ": must be in [1, ", kMaxBlend, "]");
-    return false;
-  }
-  if (!(max_angle_deg > 0.0 && max_angle_deg <= 90.0)) {
-    *error = StrCat("VertexColourOptions::max_angle_deg = ", max_angle_deg,
-                    ": must be in (0, 90]");
-    return false;
-  }
-  if (!(depth_tolerance >= 0.0)) {
-    *error = StrCat("VertexColourOptions::depth_tolerance = ", depth_tolerance,
-                    ": must be >= 0");
-    return false;
-  }
-  if (max_depth_buffer_side < 16) {
-    *error = StrCat("VertexColourOptions::max_depth_buffer_side = ",
-                    max_depth_buffer_side, ": must be >= 16");
-    return false;
-  }
-  return true;
+  // Each field's range is all there is to check.
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::string VertexColourSummary::Report() const {

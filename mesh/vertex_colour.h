@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
 #include "core/point_cloud.h"
 #include "core/reconstruction.h"
 
@@ -27,6 +28,10 @@ struct VertexColourOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the colour flags of `ento3d
+// mesh` (colour-...) and their ranges.
+void DescribeOptions(OptionSet<VertexColourOptions>* set);
 
 struct VertexColourSummary {
   std::string source;  // "views", "cloud" or "none"

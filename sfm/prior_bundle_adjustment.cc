@@ -11,23 +11,42 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<PriorBundleAdjustmentOptions>* set) {
+  using O = PriorBundleAdjustmentOptions;
+  set->Add("rotation-sigma-deg", &O::rotation_sigma_deg,
+           "Standard deviation of the prior rotations, degrees")
+      .Above(0);
+  set->Add("position-sigma-mm", &O::position_sigma_mm,
+           "Standard deviation of the prior centres, mm (the priors' units)")
+      .Above(0);
+  set->Add("refine-focal-length", &O::refine_focal_length,
+           "Refine the focal length");
+  set->Add("refine-principal-point", &O::refine_principal_point,
+           "Refine the principal point");
+  set->Add("refine-extra-params", &O::refine_extra_params,
+           "Refine the distortion parameters");
+  set->Add("full-weight-track-length", &O::full_weight_track_length,
+           "Track length from which an observation weighs fully (shorter: "
+           "sqrt((length - 1) / (this - 1)))")
+      .AtLeast(2);
+  set->Add("loss", &O::loss,
+           "Robust loss on reprojection errors: cauchy, huber or none");
+  set->Add("loss-scale-px", &O::loss_scale_px,
+           "Scale of the robust loss, pixels")
+      .Above(0);
+  set->Add("max-iterations", &O::max_iterations,
+           "Most solver iterations per adjustment")
+      .AtLeast(1);
+  set->Add("num-threads", &O::num_threads, "Threads of the solver").AtLeast(1);
+  set->Add("flag-factor", &O::flag_factor,
+           "Multiple of the median view's residual above which a view is "
+           "flagged");
+}
+
 bool PriorBundleAdjustmentOptions::Check(std::string* error) const {
-  if (!(rotation_sigma_deg > 0) || !(position_sigma_mm > 0)) {
-    *error =
-        "PriorBundleAdjustmentOptions: rotation_sigma_deg and "
-        "position_sigma_mm must be > 0";
-    return false;
-  }
-  if (full_weight_track_length < 2) {
-    *error =
-        "PriorBundleAdjustmentOptions::full_weight_track_length must be >= 2";
-    return false;
-  }
-  if (!IsKnownLoss(loss) || !(loss_scale_px > 0) || max_iterations < 1 ||
-      num_threads < 1) {
-    *error =
-        "PriorBundleAdjustmentOptions: bad loss, loss_scale_px, max_iterations "
-        "or num_threads";
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (!IsKnownLoss(loss)) {
+    *error = StrCat("loss = ", loss, ": use cauchy, huber or none");
     return false;
   }
   return true;

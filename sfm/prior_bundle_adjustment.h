@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 #include "sfm/adjustment_report.h"
 
@@ -32,6 +33,10 @@ struct PriorBundleAdjustmentOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of
+// `ento3d refine` (with a prior- prefix), its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<PriorBundleAdjustmentOptions>* set);
 
 struct PoseChange {
   std::string name;

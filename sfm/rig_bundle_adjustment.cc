@@ -74,37 +74,90 @@ std::vector<double> GeometryPriorWeights(const RigBundleAdjustmentOptions& o) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<RigBundleAdjustmentOptions>* set) {
+  using O = RigBundleAdjustmentOptions;
+  set->Add("refine-tilt-zero-offset", &O::refine_tilt_zero_offset,
+           "Estimate the tilt zero offset (trades against the pan axis tilt)");
+  set->Add("refine-tilt-scale", &O::refine_tilt_scale,
+           "Estimate the tilt scale");
+  set->Add("refine-pan-scale", &O::refine_pan_scale, "Estimate the pan scale");
+  set->Add("refine-pan-axis-tilt", &O::refine_pan_axis_tilt,
+           "Estimate the pan axis tilt (x and y)");
+  set->Add("refine-pan-axis-offset", &O::refine_pan_axis_offset,
+           "Estimate the pan axis offset (x and y; z is gauge)");
+  set->Add("refine-camera-rotation", &O::refine_camera_rotation,
+           "Estimate the camera's rotation on the rig");
+  set->Add("refine-camera-offset", &O::refine_camera_offset,
+           "Estimate the camera's offset on the rig (trades against the pan "
+           "axis offset and the camera pitch)");
+  set->Add("refine-distance", &O::refine_distance,
+           "Estimate the camera distance (the scale gauge: only with an "
+           "external scale)");
+  set->Add("refine-focal-length", &O::refine_focal_length,
+           "Estimate the focal length");
+  set->Add("refine-principal-point", &O::refine_principal_point,
+           "Estimate the principal point");
+  set->Add("refine-extra-params", &O::refine_extra_params,
+           "Estimate the distortion parameters");
+  set->Add("prior-sigma-deg", &O::prior_sigma_deg,
+           "Prior standard deviation of the axis tilts, rotations and zero "
+           "offsets, degrees (0: no prior)")
+      .AtLeast(0);
+  set->Add("prior-sigma-mm", &O::prior_sigma_mm,
+           "Prior standard deviation of the axis and camera offsets and the "
+           "distance, mm (0: no prior)")
+      .AtLeast(0);
+  set->Add("prior-sigma-scale", &O::prior_sigma_scale,
+           "Prior standard deviation of the tilt and pan scales (0: no "
+           "prior)")
+      .AtLeast(0);
+  set->Add("prior-sigma-focal", &O::prior_sigma_focal,
+           "Prior standard deviation of the focal length, as a fraction of "
+           "it (0: no prior)")
+      .AtLeast(0);
+  set->Add("per-view-rotation-sigma-deg", &O::per_view_rotation_sigma_deg,
+           "Standard deviation of a free rotation per view, degrees (0: "
+           "off; both per-view sigmas or neither)")
+      .AtLeast(0);
+  set->Add("per-view-position-sigma-mm", &O::per_view_position_sigma_mm,
+           "Standard deviation of a free shift per view, mm (0: off; both "
+           "per-view sigmas or neither)")
+      .AtLeast(0);
+  set->Add("loss", &O::loss,
+           "Robust loss on reprojection errors: cauchy, huber or none");
+  set->Add("loss-scale-px", &O::loss_scale_px,
+           "Scale of the robust loss, pixels")
+      .Above(0);
+  set->Add("max-iterations", &O::max_iterations,
+           "Most solver iterations per adjustment")
+      .AtLeast(1);
+  set->Add("num-threads", &O::num_threads, "Threads of the solver").AtLeast(1);
+  set->Add("compute-covariance", &O::compute_covariance,
+           "Standard deviations of the estimated parameters from the "
+           "covariance (the last round)");
+  set->Add("flag-factor", &O::flag_factor,
+           "Multiple of the median view's mean residual above which a view "
+           "is flagged");
+  set->Add("min-significance", &O::min_significance_sigmas,
+           "Keep the nominal rig unless some parameter moved by at least "
+           "this many standard deviations (0: keep every change)")
+      .AtLeast(0);
+  set->Add("adjust-points-only", &O::adjust_points_only,
+           "Hold the rig, the camera and the poses; adjust the 3D points "
+           "alone");
+}
+
 bool RigBundleAdjustmentOptions::Check(std::string* error) const {
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (!IsKnownLoss(loss)) {
-    *error = StrCat("RigBundleAdjustmentOptions::loss = ", loss,
-                    ". Use cauchy, huber or none");
+    *error = StrCat("loss = ", loss, ": use cauchy, huber or none");
     return false;
   }
-  if (!(loss_scale_px > 0) || max_iterations < 1 || num_threads < 1) {
+  if ((per_view_rotation_sigma_deg > 0) != (per_view_position_sigma_mm > 0)) {
     *error =
-        "RigBundleAdjustmentOptions: loss_scale_px, max_iterations and "
-        "num_threads must be positive";
-    return false;
-  }
-  if (per_view_rotation_sigma_deg < 0 || per_view_position_sigma_mm < 0 ||
-      ((per_view_rotation_sigma_deg > 0) != (per_view_position_sigma_mm > 0))) {
-    *error =
-        "RigBundleAdjustmentOptions: per-view sigmas must both be positive (or "
-        "both 0 = off)";
-    return false;
-  }
-  if (prior_sigma_deg < 0 || prior_sigma_mm < 0 || prior_sigma_scale < 0 ||
-      prior_sigma_focal < 0) {
-    *error =
-        "RigBundleAdjustmentOptions: prior sigmas must be positive (or 0 = "
-        "no prior)";
-    return false;
-  }
-  if (!(min_significance_sigmas >= 0)) {
-    *error = StrCat("RigBundleAdjustmentOptions::min_significance_sigmas = ",
-                    min_significance_sigmas,
-                    ": use 0 (keep every change) or "
-                    "more");
+        StrCat("per-view-rotation-sigma-deg = ", per_view_rotation_sigma_deg,
+               ", per-view-position-sigma-mm = ", per_view_position_sigma_mm,
+               ": set both (or both 0 = off)");
     return false;
   }
   return true;

@@ -12,6 +12,7 @@
 #include <array>
 #include <string>
 
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 #include "core/rig_model.h"
 #include "sfm/adjustment_report.h"
@@ -77,6 +78,10 @@ struct RigBundleAdjustmentOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its settings, declared once (core/option_set.h): the flags of
+// `ento3d refine` (with a rig- prefix), its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<RigBundleAdjustmentOptions>* set);
 
 struct RigBundleAdjustmentSummary {
   AdjustmentReport report;

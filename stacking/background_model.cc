@@ -240,27 +240,31 @@ cv::Mat Evaluate(const Polynomial& p, cv::Size size) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<BackgroundModelOptions>* set) {
+  using O = BackgroundModelOptions;
+  set->Add("degree", &O::degree,
+           "Total degree of the background colour polynomial in x and y")
+      .Range(0, 6);
+  set->Add("border-fraction", &O::border_fraction,
+           "Width of the border band the first fit uses, as a share of the "
+           "short side")
+      .Above(0)
+      .Below(0.5);
+  set->Add("fit-width", &O::fit_width,
+           "Width of the down-sampled image the fit runs on, in pixels")
+      .AtLeast(32);
+  set->Add("refits", &O::refits,
+           "Refits on the whole frame's background pixels")
+      .AtLeast(0);
+  set->Add("second-mode-share", &O::second_mode_share,
+           "Share of the border that a second background colour needs to "
+           "get a field of its own (1: one colour only)")
+      .Above(0)
+      .AtMost(1);
+}
+
 bool BackgroundModelOptions::Check(std::string* error) const {
-  if (degree < 0 || degree > 6) {
-    *error = StrCat("background.degree = ", degree, ": use 0 to 6");
-    return false;
-  }
-  if (!(border_fraction > 0 && border_fraction < 0.5)) {
-    *error = StrCat("background.border_fraction = ", border_fraction,
-                    ": use more than 0 and less than 0.5");
-    return false;
-  }
-  if (!(second_mode_share > 0 && second_mode_share <= 1)) {
-    *error = StrCat("background.second_mode_share = ", second_mode_share,
-                    ": use more than 0 and at most 1 (1: one colour only)");
-    return false;
-  }
-  if (fit_width < 32 || refits < 0) {
-    *error = StrCat("background.fit_width = ", fit_width, ", refits = ", refits,
-                    ": use a width >= 32 and refits >= 0");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 BackgroundModel FitBackgroundModel(const cv::Mat& image,

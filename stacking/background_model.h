@@ -10,6 +10,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct BackgroundModelOptions {
@@ -31,6 +33,10 @@ struct BackgroundModelOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// mask`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<BackgroundModelOptions>* set);
 
 struct BackgroundModel {
   cv::Mat colour;         // CV_32FC3 background colour per pixel (full size)

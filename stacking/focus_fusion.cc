@@ -98,46 +98,60 @@ void AddSubSlicePeak(const cv::Mat& raw_index, const cv::Mat& filtered_index,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<FusionOptions>* set) {
+  using O = FusionOptions;
+  set->Include("focus", &O::focus);
+  set->Add("median-size", &O::median_size,
+           "Side of the median filter of the best-slice index, in pixels "
+           "(odd; 1: off)")
+      .Range(1, 15);
+  set->Add("sub-slice-peak", &O::sub_slice_peak,
+           "Refine the sharpest slice to a fraction of a rail step (parabola "
+           "through the log focus of it and its neighbours)");
+  set->Add("confidence-ratio", &O::confidence_ratio,
+           "Focus over the noise floor below which a pixel takes the slice "
+           "of confident pixels around it")
+      .Range(1, 1000);
+  set->Add("slice-sigma", &O::slice_sigma,
+           "Blend width around the sharpest slice, in slices")
+      .Range(0.2, 10);
+  set->Add("flat-slice-sigma", &O::flat_slice_sigma,
+           "Blend width in flat areas beyond flat-guard of any texture, in "
+           "slices (0: off; else at least slice-sigma)")
+      .Range(0, 50);
+  set->Add("flat-guard", &O::flat_guard_px,
+           "Distance from texture beyond which an area is flat, in pixels")
+      .Range(4, 1000);
+  set->Add("max-levels", &O::max_levels,
+           "Most Laplacian pyramid levels of the blend")
+      .Range(1, 16);
+  set->Add("background-distance", &O::background_distance,
+           "Halo suppression: colour distance to the background model within "
+           "which a slice shows plain background, in grey levels (0: off)")
+      .Range(0, 100);
+  set->Add("background-tolerance", &O::background_tolerance,
+           "Halo suppression: fall-off of a slice's weight with its distance "
+           "beyond the cleanest slice's, in grey levels")
+      .Above(0)
+      .AtMost(50);
+}
+
 bool FusionOptions::Check(std::string* error) const {
-  if (!focus.Check(error)) return false;
-  if (median_size < 1 || median_size % 2 == 0 || median_size > 15) {
-    *error = StrCat("fusion.median_size = ", median_size,
+  // The declared ranges, the focus measure's included.
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (!focus.Check(error)) {
+    *error = "focus-" + *error;
+    return false;
+  }
+  if (median_size % 2 == 0) {
+    *error = StrCat("median-size = ", median_size,
                     ": use an odd size from 1 (off) to 15");
     return false;
   }
-  if (!(confidence_ratio >= 1 && confidence_ratio <= 1000)) {
-    *error = StrCat("fusion.confidence_ratio = ", confidence_ratio,
-                    ": use 1 to 1000 (multiples of the noise floor)");
-    return false;
-  }
-  if (!(slice_sigma >= 0.2 && slice_sigma <= 10)) {
-    *error =
-        StrCat("fusion.slice_sigma = ", slice_sigma, ": use 0.2 to 10 slices");
-    return false;
-  }
-  if (!(flat_slice_sigma == 0 ||
-        (flat_slice_sigma >= slice_sigma && flat_slice_sigma <= 50))) {
-    *error = StrCat("fusion.flat_slice_sigma = ", flat_slice_sigma,
-                    ": use 0 (off) or slice_sigma to 50 slices");
-    return false;
-  }
-  if (!(flat_guard_px >= 4 && flat_guard_px <= 1000)) {
-    *error = StrCat("fusion.flat_guard_px = ", flat_guard_px,
-                    ": use 4 to 1000 pixels");
-    return false;
-  }
-  if (max_levels < 1 || max_levels > 16) {
-    *error = StrCat("fusion.max_levels = ", max_levels, ": use 1 to 16");
-    return false;
-  }
-  if (!(background_distance >= 0 && background_distance <= 100)) {
-    *error = StrCat("fusion.background_distance = ", background_distance,
-                    ": use 0 (off) to 100 grey levels");
-    return false;
-  }
-  if (!(background_tolerance > 0 && background_tolerance <= 50)) {
-    *error = StrCat("fusion.background_tolerance = ", background_tolerance,
-                    ": use a positive value up to 50 grey levels");
+  if (flat_slice_sigma != 0 && flat_slice_sigma < slice_sigma) {
+    *error = StrCat("flat-slice-sigma = ", flat_slice_sigma,
+                    ", slice-sigma = ", slice_sigma,
+                    ": use 0 (off) or slice-sigma to 50 slices");
     return false;
   }
   return true;

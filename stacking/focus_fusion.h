@@ -17,6 +17,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
 #include "stacking/focus_measure.h"
 
 namespace ento3d {
@@ -63,6 +64,10 @@ struct FusionOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// stack`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<FusionOptions>* set);
 
 // Supplies the slices, already aligned to the reference slice: `image`
 // CV_32FC3 (grey levels 0..255, gain corrected), `valid` CV_8U (255 where the

@@ -200,7 +200,7 @@ TEST(FocusFusion, RejectsBadOptions) {
   options.median_size = 4;
   std::string error;
   EXPECT_FALSE(options.Check(&error));
-  EXPECT_NE(error.find("median_size"), std::string::npos);
+  EXPECT_NE(error.find("median-size"), std::string::npos);
 }
 
 }  // namespace

@@ -8,21 +8,29 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<FocusMeasureOptions>* set) {
+  using O = FocusMeasureOptions;
+  set->Add("presmooth-sigma", &O::presmooth_sigma,
+           "Gaussian pre-smoothing before the Laplacian, in pixels (0: none)")
+      .Range(0, 5);
+  set->Add("window-sigma", &O::window_sigma,
+           "Gaussian window the squared Laplacian is summed over, in pixels")
+      .Above(0)
+      .AtMost(20);
+  set->Add("local-sigma", &O::local_sigma,
+           "Narrower window whose energy is averaged (geometric mean) with "
+           "the wide one, in pixels (0: off; else 0.3 to window-sigma)")
+      .AtLeast(0);
+}
+
 bool FocusMeasureOptions::Check(std::string* error) const {
-  if (!(presmooth_sigma >= 0 && presmooth_sigma <= 5)) {
-    *error = StrCat("focus.presmooth_sigma = ", presmooth_sigma,
-                    ": use 0 (none) to 5 pixels");
-    return false;
-  }
-  if (!(window_sigma > 0 && window_sigma <= 20)) {
-    *error = StrCat("focus.window_sigma = ", window_sigma,
-                    ": use more than 0 and at most 20 pixels");
-    return false;
-  }
-  if (!(local_sigma == 0 ||
-        (local_sigma >= 0.3 && local_sigma <= window_sigma))) {
-    *error = StrCat("focus.local_sigma = ", local_sigma,
-                    ": use 0 (off) or 0.3 pixels up to window_sigma");
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (local_sigma != 0 &&
+      !(local_sigma >= 0.3 && local_sigma <= window_sigma)) {
+    // One name only: FusionOptions::Check prefixes it with "focus-".
+    *error = StrCat("local-sigma = ", local_sigma,
+                    ": use 0 (off) or 0.3 pixels up to the window sigma (",
+                    window_sigma, ")");
     return false;
   }
   return true;

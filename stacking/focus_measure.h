@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct FocusMeasureOptions {
@@ -25,6 +27,10 @@ struct FocusMeasureOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// stack`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<FocusMeasureOptions>* set);
 
 // `gray`: CV_32F grey levels (0..255). Returns CV_32F, same size.
 cv::Mat FocusMeasure(const cv::Mat& gray, const FocusMeasureOptions& options);

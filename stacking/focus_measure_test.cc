@@ -73,7 +73,7 @@ TEST(FocusMeasure, RejectsALocalWindowWiderThanTheWindow) {
   EXPECT_TRUE(options.Check(&error));
   options.local_sigma = 3.0;  // window_sigma is 2
   EXPECT_FALSE(options.Check(&error));
-  EXPECT_NE(error.find("local_sigma"), std::string::npos);
+  EXPECT_NE(error.find("local-sigma"), std::string::npos);
   options.local_sigma = 0.1;
   EXPECT_FALSE(options.Check(&error));
 }

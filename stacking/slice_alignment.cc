@@ -106,39 +106,50 @@ std::vector<SliceFromRef> RailTransforms(const RailGeometry& rail,
   return transforms;
 }
 
+void DescribeOptions(OptionSet<AlignOptions>* set) {
+  using O = AlignOptions;
+  set->Add("refine-rail", &O::refine_rail,
+           "Refine the rail geometry's transforms by chained ECC between "
+           "neighbouring slices");
+  set->Add("max-rail-deviation", &O::max_rail_deviation,
+           "Largest accepted refinement of a rail transform: relative scale "
+           "change, and shift in pixels at the finest ECC level")
+      .Above(0);
+  set->AddChoice("model", &O::model, {"similarity", "affine"},
+                 "Transform per slice: similarity (scale, rotation, shift) "
+                 "or affine (also shear)");
+  set->AddChoice("chain", &O::chain, {"linear-rail", "chained"},
+                 "How the transforms follow from the neighbouring pairs: "
+                 "linear-rail (one median increment) or chained");
+  set->Add("focus-mask-ratio", &O::focus_mask_ratio,
+           "Pair alignment weighs only pixels whose focus is above this "
+           "multiple of the noise floor (0: every pixel)")
+      .AtLeast(0);
+  set->Add("finest-scale", &O::finest_scale,
+           "Finest ECC level as a fraction of full resolution")
+      .Above(0.05)
+      .AtMost(1);
+  set->Add("finest-max-width", &O::finest_max_width,
+           "Largest width of the finest ECC level, in pixels")
+      .AtLeast(32);
+  set->Add("coarsest-size", &O::coarsest_size,
+           "Short side of the coarsest ECC level, in pixels")
+      .AtLeast(16);
+  set->Add("max-iterations", &O::max_iterations,
+           "Most ECC iterations per level")
+      .AtLeast(1);
+  set->Add("epsilon", &O::epsilon,
+           "ECC's convergence threshold per level (change of the correlation)")
+      .Above(0);
+  set->Add("gauss-filter-size", &O::gauss_filter_size,
+           "Gaussian smoothing inside ECC, in pixels (odd)")
+      .AtLeast(1);
+}
+
 bool AlignOptions::Check(std::string* error) const {
-  if (!(finest_scale > 0.05 && finest_scale <= 1)) {
-    *error = StrCat("align.finest_scale = ", finest_scale,
-                    ": use more than 0.05 and at most 1");
-    return false;
-  }
-  if (!(focus_mask_ratio >= 0)) {
-    *error = StrCat("align.focus_mask_ratio = ", focus_mask_ratio,
-                    ": use 0 (all pixels) or more");
-    return false;
-  }
-  if (finest_max_width < 32) {
-    *error = StrCat("align.finest_max_width = ", finest_max_width,
-                    ": use at least 32 pixels");
-    return false;
-  }
-  if (coarsest_size < 16) {
-    *error = StrCat("align.coarsest_size = ", coarsest_size,
-                    ": use at least 16 pixels");
-    return false;
-  }
-  if (!(max_rail_deviation > 0)) {
-    *error = StrCat("align.max_rail_deviation = ", max_rail_deviation,
-                    ": must be positive");
-    return false;
-  }
-  if (max_iterations < 1 || !(epsilon > 0)) {
-    *error = StrCat("align.max_iterations = ", max_iterations,
-                    ", align.epsilon = ", epsilon, ": both must be positive");
-    return false;
-  }
-  if (gauss_filter_size < 1 || gauss_filter_size % 2 == 0) {
-    *error = StrCat("align.gauss_filter_size = ", gauss_filter_size,
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (gauss_filter_size % 2 == 0) {
+    *error = StrCat("gauss-filter-size = ", gauss_filter_size,
                     ": use an odd size >= 1");
     return false;
   }

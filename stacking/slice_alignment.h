@@ -12,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 enum class AlignModel {
@@ -86,6 +88,10 @@ struct AlignOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// stack`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<AlignOptions>* set);
 
 // 2x3 matrix mapping reference-frame pixel coordinates to slice pixel
 // coordinates (what cv::warpAffine with WARP_INVERSE_MAP takes).

@@ -23,6 +23,35 @@ cv::Mat MeasureFocusRatio(const cv::Mat& image) {
   return FocusMeasure(gray, options) / floor;
 }
 
+// Removes the 8-connected parts of `mask` smaller than `min_pixels` that
+// lie away from every larger part; returns how many. A small part within
+// kFragmentReachPx of a larger one is a piece of the specimen (a faint
+// antenna that noise broke into dashes), not dust.
+constexpr int kFragmentReachPx = 4;
+int DropSmallParts(int min_pixels, cv::Mat* mask) {
+  cv::Mat labels, stats, centroids;
+  const int n =
+      cv::connectedComponentsWithStats(*mask, labels, stats, centroids, 8);
+  cv::Mat large(mask->size(), CV_8U, cv::Scalar(0));
+  for (int label = 1; label < n; ++label)
+    if (stats.at<int>(label, cv::CC_STAT_AREA) >= min_pixels)
+      large.setTo(255, labels == label);
+  cv::Mat near;
+  cv::dilate(large, near,
+             cv::getStructuringElement(
+                 cv::MORPH_ELLIPSE,
+                 cv::Size(2 * kFragmentReachPx + 1, 2 * kFragmentReachPx + 1)));
+  int dropped = 0;
+  for (int label = 1; label < n; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) >= min_pixels) continue;
+    const cv::Mat part = labels == label;
+    if (cv::countNonZero(part & near) > 0) continue;
+    mask->setTo(0, part);
+    ++dropped;
+  }
+  return dropped;
+}
+
 // Components of `grow` that contain a pixel of `seed`.
 cv::Mat Hysteresis(const cv::Mat& seed, const cv::Mat& grow) {
   cv::Mat labels;
@@ -363,75 +392,104 @@ cv::Mat GuidedFilter(const cv::Mat& I, const cv::Mat& p, int radius,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<MaskOptions>* set) {
+  using O = MaskOptions;
+  set->Add("seed-distance", &O::seed_distance,
+           "Colour distance (in noise sigmas) that seeds the specimen")
+      .Above(0);
+  set->Add("grow-distance", &O::grow_distance,
+           "Colour distance through which the mask grows from a seed "
+           "(at most seed-distance)")
+      .Above(0);
+  set->Add("min-noise-sigma", &O::min_noise_sigma,
+           "Least noise sigma assumed, in grey levels")
+      .Above(0);
+  set->Add("shadow-min-brightness", &O::shadow_min_brightness,
+           "A pixel this bright relative to the background or brighter, with "
+           "its chromaticity, may be shadow (1: no shadows)")
+      .Above(0)
+      .AtMost(1);
+  set->Add("texture-focus-ratio", &O::texture_focus_ratio,
+           "Focus measure over the noise floor from which a pixel is sharp "
+           "texture (never shadow)")
+      .Above(1);
+  set->Add("valley-radius", &O::valley_radius,
+           "Pixels on each side searched for the evidence of two nearby "
+           "parts (0: off)")
+      .Range(0, 10);
+  set->Add("valley-ratio", &O::valley_ratio,
+           "Share of both sides' evidence under which a pixel between two "
+           "parts is background")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("clean-background-distance", &O::clean_background_distance,
+           "RMS distance to the background, in grey levels, within which a "
+           "pixel that some slice shows is background (0: off)")
+      .Range(0, 100);
+  set->Add("outline-trim-radius", &O::outline_trim_radius,
+           "Pixels around an outline pixel it is compared with")
+      .Range(1, 10);
+  set->Add("outline-keep-ratio", &O::outline_keep_ratio,
+           "Share of the strongest evidence around it that keeps an outline "
+           "pixel")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("outline-trim-passes", &O::outline_trim_passes,
+           "Layers of mixed outline pixels peeled at most (0: no trimming)")
+      .Range(0, 10);
+  set->Add("haze-reach", &O::haze_reach_px,
+           "Pixels within which a part's defocus haze is peeled where parts "
+           "at different depths meet (from the stack's slice map; 0: off)")
+      .Range(0, 30);
+  set->Add("haze-keep-ratio", &O::haze_keep_ratio,
+           "Share of the strongest evidence within haze-reach under which a "
+           "pixel is haze")
+      .Above(0)
+      .Below(1);
+  set->Add("haze-min-depth-span", &O::haze_min_depth_span,
+           "Slices apart the outshining parts must lie for a pixel to be haze")
+      .Above(0);
+  set->Add("membrane-depth-share", &O::membrane_depth_share,
+           "Share of the mask around a tinted hole at one depth from which "
+           "the hole is a membrane that stays")
+      .Above(0)
+      .AtMost(1);
+  set->Add("hole-fill-distance", &O::hole_fill_distance,
+           "Mean evidence (noise sigmas) from which a hole is filled as a "
+           "tinted membrane")
+      .Above(0);
+  set->Add("max-hole", &O::max_hole_px,
+           "Holes smaller than this many pixels are filled")
+      .AtLeast(0);
+  set->Add("hole-inset", &O::hole_inset_px,
+           "Pixels from the mask beyond which a hole's tint is measured")
+      .AtLeast(0);
+  set->Add("guided-radius", &O::guided_radius,
+           "Radius of the guided filter that snaps the outline to the "
+           "image's edges, in pixels (0: off)")
+      .Range(0, 20);
+  set->Add("guided-epsilon", &O::guided_epsilon,
+           "The guided filter's regularisation (larger: smoother outline)")
+      .Above(0);
+  set->Add("min-specimen-fraction", &O::min_specimen_fraction,
+           "Share of the frame under which a view shows no specimen (an "
+           "error for that view)")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("min-part", &O::min_part_px,
+           "Parts of the mask smaller than this many pixels, away from the "
+           "larger parts, are dropped as dust or debris (0: keep every part)")
+      .AtLeast(0);
+  set->Include("background", &O::background);
+}
+
 bool MaskOptions::Check(std::string* error) const {
-  if (!background.Check(error)) return false;
-  if (!(grow_distance > 0 && seed_distance >= grow_distance)) {
-    *error = StrCat("mask.seed_distance = ", seed_distance,
-                    ", grow_distance = ", grow_distance,
-                    ": need 0 < grow_distance <= seed_distance");
-    return false;
-  }
-  if (!(min_noise_sigma > 0)) {
-    *error = StrCat("mask.min_noise_sigma = ", min_noise_sigma,
-                    ": must be positive (grey levels)");
-    return false;
-  }
-  if (!(shadow_min_brightness > 0 && shadow_min_brightness <= 1)) {
-    *error = StrCat("mask.shadow_min_brightness = ", shadow_min_brightness,
-                    ": use more than 0 and at most 1 (1: no shadows)");
-    return false;
-  }
-  if (!(texture_focus_ratio > 1) || !(hole_fill_distance > 0) ||
-      max_hole_px < 0 || !(hole_inset_px >= 0)) {
-    *error = StrCat("mask.texture_focus_ratio = ", texture_focus_ratio,
-                    ", hole_fill_distance = ", hole_fill_distance,
-                    ", max_hole_px = ", max_hole_px,
-                    ", hole_inset_px = ", hole_inset_px,
-                    ": need a ratio > 1, a distance > 0, holes >= 0 and an "
-                    "inset >= 0");
-    return false;
-  }
-  if (!(clean_background_distance >= 0 && clean_background_distance <= 100)) {
-    *error =
-        StrCat("mask.clean_background_distance = ", clean_background_distance,
-               ": use 0 (off) to 100 grey levels");
-    return false;
-  }
-  if (valley_radius < 0 || valley_radius > 10 ||
-      !(valley_ratio >= 0 && valley_ratio < 1) ||
-      !(outline_keep_ratio >= 0 && outline_keep_ratio < 1) ||
-      outline_trim_radius < 1 || outline_trim_radius > 10 ||
-      outline_trim_passes < 0 || outline_trim_passes > 10) {
-    *error = StrCat("mask.valley_radius = ", valley_radius,
-                    ", valley_ratio = ", valley_ratio,
-                    ", outline_trim_radius = ", outline_trim_radius,
-                    ", outline_keep_ratio = ", outline_keep_ratio,
-                    ", outline_trim_passes = ", outline_trim_passes,
-                    ": use radii 0..10 (trim 1..10), a ratio in [0, 1) and "
-                    "0..10 passes");
-    return false;
-  }
-  if (guided_radius < 0 || guided_radius > 20 || !(guided_epsilon > 0)) {
-    *error = StrCat("mask.guided_radius = ", guided_radius,
-                    ", guided_epsilon = ", guided_epsilon,
-                    ": use a radius 0 to 20 and epsilon > 0");
-    return false;
-  }
-  if (haze_reach_px < 0 || haze_reach_px > 30 ||
-      !(haze_keep_ratio > 0 && haze_keep_ratio < 1) ||
-      !(haze_min_depth_span > 0) ||
-      !(membrane_depth_share > 0 && membrane_depth_share <= 1)) {
-    *error = StrCat("mask.haze_reach_px = ", haze_reach_px,
-                    ", haze_keep_ratio = ", haze_keep_ratio,
-                    ", haze_min_depth_span = ", haze_min_depth_span,
-                    ", membrane_depth_share = ", membrane_depth_share,
-                    ": use a reach of 0 (off) to 30 pixels, a ratio in (0, 1), "
-                    "a span > 0 slices and a share in (0, 1]");
-    return false;
-  }
-  if (!(min_specimen_fraction >= 0 && min_specimen_fraction < 1)) {
-    *error = StrCat("mask.min_specimen_fraction = ", min_specimen_fraction,
-                    ": use 0 to 1");
+  // The declared ranges, the background model's included.
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (grow_distance > seed_distance) {
+    *error = StrCat("grow-distance = ", grow_distance,
+                    ", seed-distance = ", seed_distance,
+                    ": need grow-distance <= seed-distance");
     return false;
   }
   return true;
@@ -558,6 +616,8 @@ MaskResult ComputeSpecimenMask(const cv::Mat& image, const cv::Mat& focus_ratio,
       break;
     }
   }
+  if (options.min_part_px > 0)
+    result.parts_dropped = DropSmallParts(options.min_part_px, &mask);
   result.mask = mask;
   result.specimen_fraction =
       static_cast<double>(cv::countNonZero(mask)) / mask.total();

@@ -19,6 +19,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 #include "stacking/background_model.h"
 
 namespace ento3d {
@@ -92,9 +94,19 @@ struct MaskOptions {
   // Fewer specimen pixels than this fraction of the frame: the view shows
   // no specimen (an error for that view).
   double min_specimen_fraction = 1e-4;
+  // Parts of the mask (8-connected) smaller than this many pixels and more
+  // than 4 pixels from every larger part are dropped: dust and debris on
+  // the backdrop are specimen-coloured seeds of their own, while a faint
+  // antenna broken into dashes stays. Off by default: a pinned specimen's
+  // silhouette can show a leg tip apart from the body, and it must stay.
+  int min_part_px = 0;
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// mask`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<MaskOptions>* set);
 
 struct MaskResult {
   cv::Mat mask;      // CV_8U 255 specimen, 0 background
@@ -107,6 +119,7 @@ struct MaskResult {
   double specimen_fraction = 0;
   int holes_filled = 0;
   int shadow_pixels = 0;  // candidates that were not taken as specimen
+  int parts_dropped = 0;  // parts under min_part_px
 };
 
 // `image`: CV_8UC3 (an all-in-focus view). `focus_ratio`: the stacking's

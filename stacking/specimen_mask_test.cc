@@ -104,6 +104,28 @@ TEST(SpecimenMask, KeepsThinLegsAntennaeAndTranslucentWings) {
   EXPECT_GT(Recall(r.mask, s.wing), 0.9);
 }
 
+// A dark speck of dust on the backdrop is specimen by its colour; with
+// min_part_px it is dropped and every part of the specimen stays.
+TEST(SpecimenMask, DustIsDroppedByPartSizeWhenAsked) {
+  Scene s = MakeScene();
+  const cv::Rect dust(20, 160, 3, 3);
+  s.image(dust).setTo(cv::Scalar(50, 60, 70));
+  MaskOptions options;
+  const MaskResult kept =
+      ComputeSpecimenMask(s.image, cv::Mat(), cv::Mat(), options);
+  EXPECT_GT(cv::countNonZero(kept.mask(dust)), 4);
+  EXPECT_EQ(kept.parts_dropped, 0);
+  options.min_part_px = 40;
+  const MaskResult r =
+      ComputeSpecimenMask(s.image, cv::Mat(), cv::Mat(), options);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(15, 155, 13, 13))), 0);
+  EXPECT_GE(r.parts_dropped, 1);
+  EXPECT_GT(Recall(r.mask, s.body), 0.99);
+  EXPECT_GT(Recall(r.mask, s.leg), 0.9);
+  EXPECT_GT(Recall(r.mask, s.antenna), 0.9);
+  EXPECT_GT(Recall(r.mask, s.wing), 0.9);
+}
+
 // A wing seen flat: veins every 3 pixels leave cells two pixels wide,
 // too narrow to measure their tint away from their outline. Beside it, a
 // slit of clear background as narrow, closed by dark bars, stays open.
@@ -398,7 +420,7 @@ TEST(SpecimenMask, RejectsBadOptionsAndMismatchedFocusMaps) {
   options.grow_distance = 10;  // above seed_distance
   std::string error;
   EXPECT_FALSE(options.Check(&error));
-  EXPECT_NE(error.find("grow_distance"), std::string::npos);
+  EXPECT_NE(error.find("grow-distance"), std::string::npos);
   const Scene s = MakeScene();
   EXPECT_THROW(ComputeSpecimenMask(s.image, cv::Mat(10, 10, CV_32F), cv::Mat(),
                                    MaskOptions()),

@@ -1,11 +1,11 @@
 #include "stacking/stack_folder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +38,35 @@ void AddFile(std::map<std::string, std::map<int, fs::path>>* views,
   Require<FormatError>(inserted, source.string(), ": view ", view, " slice ",
                        slice, " is listed twice (", it->second.string(),
                        " and ", file.string(), ")");
+}
+
+// NAME_sKK.png (or .jpg, .jpeg, .tif, .tiff; any case): the view NAME and
+// the slice KK. Hand-written: std::regex cost more to compile than the rest
+// of this file.
+bool ParseSliceName(const std::string& name, std::string* view, int* slice) {
+  const size_t dot = name.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string extension = name.substr(dot + 1);
+  for (char& c : extension) c = static_cast<char>(std::tolower(c));
+  static const char* const kExtensions[] = {"png", "jpg", "jpeg", "tif",
+                                            "tiff"};
+  if (std::find(std::begin(kExtensions), std::end(kExtensions), extension) ==
+      std::end(kExtensions)) {
+    return false;
+  }
+  size_t digits = dot;
+  while (digits > 0 &&
+         std::isdigit(static_cast<unsigned char>(name[digits - 1])))
+    --digits;
+  if (digits == dot || digits < 3 || name[digits - 2] != '_' ||
+      std::tolower(name[digits - 1]) != 's') {
+    return false;
+  }
+  *view = name.substr(0, digits - 2);
+  // More than 9 digits: out of range, which AddFile reports.
+  *slice =
+      dot - digits > 9 ? 1000 : std::stoi(name.substr(digits, dot - digits));
+  return true;
 }
 
 std::map<std::string, std::map<int, fs::path>> FromAcquisition(
@@ -76,16 +105,15 @@ std::map<std::string, std::map<int, fs::path>> FromRawNames(
   Require<FileError>(fs::is_directory(raw, ec), folder.string(),
                      ": neither acquisition.json nor raw/ found; put the "
                      "slices in raw/NAME_sKK.png");
-  const std::regex pattern(R"((.+)_s(\d+)\.(png|jpe?g|tiff?))",
-                           std::regex::icase);
   std::map<std::string, std::map<int, fs::path>> views;
   for (const auto& entry : fs::directory_iterator(raw)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (!entry.is_regular_file() || !std::regex_match(name, m, pattern)) {
+    std::string view;
+    int slice = 0;
+    if (!entry.is_regular_file() ||
+        !ParseSliceName(entry.path().filename().string(), &view, &slice)) {
       continue;
     }
-    AddFile(&views, m[1].str(), std::stoi(m[2].str()), entry.path(), raw);
+    AddFile(&views, view, slice, entry.path(), raw);
   }
   return views;
 }
@@ -198,18 +226,25 @@ std::vector<SliceFromRef> SharedTransforms(const fs::path& folder,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<StackFolderOptions>* set) {
+  using O = StackFolderOptions;
+  set->Add("reference-slice", &O::reference_slice,
+           "Slice the fused images are registered to (-1: rig.yaml's "
+           "acquisition.reference_slice)")
+      .AtLeast(-1);
+  set->Add("reuse-transforms", &O::reuse_views,
+           "Estimate the per-slice transforms on this many views and reuse "
+           "their median for all (same rail steps; much faster); 0 aligns "
+           "every view")
+      .AtLeast(0);
+  set->Include("", &O::view);
+}
+
 bool StackFolderOptions::Check(std::string* error) const {
-  if (!view.Check(error)) return false;
-  if (reference_slice < -1) {
-    *error = StrCat("reference_slice = ", reference_slice,
-                    ": use -1 (from rig.yaml) or a slice index");
-    return false;
-  }
-  if (reuse_views < 0) {
-    *error = StrCat("reuse_views = ", reuse_views, ": use 0 (off) or more");
-    return false;
-  }
-  return true;
+  // The declared ranges of every nested struct; then their checks of
+  // several fields.
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  return view.Check(error);
 }
 
 std::vector<ViewSlices> FindViewSlices(const fs::path& folder) {

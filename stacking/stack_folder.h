@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_set.h"
 #include "stacking/stack_view.h"
 
 namespace ento3d {
@@ -31,6 +32,10 @@ struct StackFolderOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// stack`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<StackFolderOptions>* set);
 
 // One view's slice files by slice index (an empty path: missing slice).
 struct ViewSlices {

@@ -48,14 +48,32 @@ void CheckSliceSize(const cv::Mat& image, cv::Size size, int k) {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<StackViewOptions>* set) {
+  using O = StackViewOptions;
+  set->Include("", &O::align);
+  set->Add("align-slices", &O::align_slices,
+           "Align the slices (false: they are registered already)");
+  set->AddChoice("gain", &O::gain, {"none", "global", "smooth"},
+                 "Photometric matching of the slices: none, global or smooth "
+                 "(a quadratic field: vignetting, flicker)");
+  set->Include("", &O::fusion);
+  set->Add("cache-slices", &O::cache_slices,
+           "Keep the decoded slices in memory between the two passes "
+           "(false: decode them again; memory independent of the slice "
+           "count)");
+  set->Add("warn-correlation", &O::warn_correlation,
+           "Warn when a slice's alignment correlation (ECC) is below this")
+      .Range(0, 1);
+}
+
 bool StackViewOptions::Check(std::string* error) const {
+  // The declared ranges, those of the alignment and the fusion included;
+  // then their checks of several fields.
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (!align.Check(error) || !fusion.Check(error)) return false;
+  // Not declared: the stack step sets it per view (StackFolderOptions).
   if (reference_slice < 0) {
     *error = StrCat("reference_slice = ", reference_slice, ": must be >= 0");
-    return false;
-  }
-  if (!(warn_correlation >= 0 && warn_correlation <= 1)) {
-    *error = StrCat("warn_correlation = ", warn_correlation, ": use 0 to 1");
     return false;
   }
   return true;

@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
 #include "stacking/focus_fusion.h"
 #include "stacking/gain_field.h"
 #include "stacking/slice_alignment.h"
@@ -34,6 +35,10 @@ struct StackViewOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// stack`, its rig.yaml keys and its ranges.
+void DescribeOptions(OptionSet<StackViewOptions>* set);
 
 struct StackViewResult {
   FusionResult fusion;

@@ -33,7 +33,8 @@ ento3d_add_cli_test(cli_stack_mask SOURCES cli_stack_mask_test.cc)
 ento3d_add_cli_test(run_resume SOURCES run_resume_test.cc LABELS pipeline COST 110)
 # `ento3d refine` with the real colmap on a tiny synthetic specimen.
 ento3d_add_cli_test(refine_end_to_end SOURCES refine_end_to_end_test.cc
-                    LIBS ento3d_colmap_bridge ento3d_synth LABELS pipeline COST 25)
+                    LIBS ento3d_colmap_bridge ento3d_synth
+                    LABELS "pipeline;quality" COST 25)
 # `ento3d acquire --simulate` (GRBL emulator, rendered camera) feeding `ento3d stack`;
 # the rendered camera itself is linked in to check what it renders from.
 ento3d_add_cli_test(acquire_simulated SOURCES acquire_simulated_test.cc
@@ -61,7 +62,8 @@ set_tests_properties(tests/batch_slurm PROPERTIES FIXTURES_REQUIRED slurm
 ento3d_add_cli_test(run_resume_refine SOURCES run_resume_refine_test.cc
                     LIBS ento3d_colmap_bridge LABELS pipeline COST 62)
 # Label "quality": small versions of the benchmarks with thresholds just
-# below today's scores (stacking, masks, dense stereo, mesh), so a change
-# that costs quality fails here (`ctest -L quality`).
+# below today's scores (stacking, masks, dense stereo, mesh, SfM; refine's
+# are in refine_end_to_end), so a change that costs quality fails here
+# (`ctest -L quality`).
 ento3d_add_cli_test(quality SOURCES quality_test.cc
-                    LIBS nlohmann_json::nlohmann_json LABELS quality COST 80)
+                    LIBS nlohmann_json::nlohmann_json LABELS quality COST 105)

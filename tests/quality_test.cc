@@ -17,6 +17,11 @@
 // - its mesh (`ento3d mesh`, defaults): F at 2 ground px 0.8610, chamfer
 //   0.0802 mm, normal consistency 0.8112 (without the mesh smoothing,
 //   --mesh-smooth 0: 0.8662, 0.0789 mm, 0.7406).
+// - SfM (`ento3d sfm`) of a 24-image orbit at 480x360, seed 1, Sim3-aligned:
+//   24 of 24 registered, rotations 0.0260 deg, true points reprojected
+//   0.173 px (the same in two runs; with observations kept up to 8 px,
+//   --max-error 8: 0.212 px; with FAST corners: 0.163 deg, 0.949 px).
+// - refine's guards are in refine_end_to_end_test.cc (same label).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,6 +40,10 @@ namespace ento3d {
 namespace {
 
 using testing::RunEnto3d;
+
+// SfM bounds: today's scores plus about a third (see the top).
+constexpr double kSfmRotationDeg = 0.035;
+constexpr double kSfmReprojectionPx = 0.20;
 
 void RunStep(const std::vector<std::string>& args) {
   const testing::CliResult result = RunEnto3d(args);
@@ -98,6 +107,29 @@ TEST(Quality, DenseStereoWithTruePosesThenItsMesh) {
       << mesh.at("thresholds").dump(1);
   EXPECT_LE(mesh.at("chamfer_mm").get<double>(), 0.085);
   EXPECT_GE(mesh.at("normal_consistency").get<double>(), 0.79);
+}
+
+TEST(Quality, SfmOfASyntheticOrbit) {
+  const fs::path folder = testing::FreshTempDir("quality_sfm") / "orbit";
+  ASSERT_NO_FATAL_FAILURE(
+      RunStep({"synth", "--out", folder.string(), "--sequence", "24", "--width",
+               "480", "--height", "360", "--seed", "1"}));
+  // Fewer features and partners than the defaults: a third of the time,
+  // and the same poses to within a hundredth of a degree.
+  ASSERT_NO_FATAL_FAILURE(RunStep(
+      {"sfm", (folder / "images").string(), "--out", (folder / "sfm").string(),
+       "--max-features", "2000", "--partners", "0", "--match-window", "5"}));
+  const fs::path scores = folder / "pose_scores.json";
+  ASSERT_NO_FATAL_FAILURE(RunStep(
+      {"eval", "poses", (folder / "sfm" / "sparse" / "0").string(), "--truth",
+       folder.string(), "--align", "--json", scores.string()}));
+  const json poses = ReadJson(scores);
+  EXPECT_EQ(poses.at("matched_images").get<int>(), 24) << poses.dump(1);
+  EXPECT_LE(poses.at("rotation_deg").at("mean").get<double>(), kSfmRotationDeg)
+      << poses.dump(1);
+  EXPECT_LE(poses.at("reprojection_px").at("mean").get<double>(),
+            kSfmReprojectionPx)
+      << poses.dump(1);
 }
 
 }  // namespace
