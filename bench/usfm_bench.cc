@@ -24,6 +24,9 @@
 //              [--max-distance 0] (largest descriptor distance; 0: any)
 //              [--key-images klt|pcp|plain] (select key images first: KLT
 //              flow, principal component points, or all features matched)
+//              and every other SequenceSfmOptions field under its `ento3d
+//              sfm` flag (--queue 15, --threads 2, --verify-min-inliers 15,
+//              ...; --help lists them)
 //   usfm_bench --dataset DIR --no-truth   (sets without calibration)
 //   usfm_bench --dataset SPECIMEN  (ento3d synth --slices 1: its images/
 //              and truth/poses.json) [--colmap-matcher sequential]
@@ -48,6 +51,7 @@
 #include "bench/bench_cli.h"
 #include "bench/bench_util.h"
 #include "bench/sequence_dataset.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
 #include "sfm/pair_selection.h"
@@ -71,40 +75,16 @@ struct Args {
   std::string par;  // default: the dataset's *_par.txt
   std::string work = "/tmp/usfm_bench";
   int runs = 1;
-  int partners = PairSelectionOptions().preselect_partners;
-  bool pair_loops = true;
-  double loop_deg = 0;  // 0: the default
   bool colmap = true, truth = true, guess_focal = false;
   std::string colmap_matcher = "exhaustive";  // or "sequential"
-  bool klt = false;           // consecutive images matched by KLT tracking
-  bool blocks = false;        // ... or by block matching
-  int window = 0;             // pairs.window (0: the default)
-  int quadratic = -1;         // pairs.quadratic_overlap (< 0: the default)
-  double border_margin = -1;  // features.border_margin_sigmas (< 0: default)
-  int max_features = 0;       // features.max_features (0: the default)
-  bool root_sift = FeatureOptions().root_sift;
   // A given calibration is held fixed unless this is set (refining fx and
   // fy of a PINHOLE camera apart drifts their ratio).
   bool refine_given = false;
-  double growth = -1;      // sfm.global_growth_ratio (< 0: the default)
-  double tolerance = -1;   // sfm.intermediate_function_tolerance (< 0: default)
-  double min_angle = -1;   // sfm.min_triangulation_angle_deg (< 0: default)
-  std::string loss;        // sfm.loss (empty: default)
-  double loss_scale = -1;  // sfm.loss_scale_px (< 0: default)
-  double contrast = -1;    // features.sift_contrast_threshold (< 0: default)
-  double max_reproj = -1;  // sfm.max_reprojection_px (< 0: default)
-  double pnp_error = -1;   // sfm.registration_max_error_px (< 0: default)
-  int final_rounds = -1;   // sfm.final_rounds (< 0: default)
-  std::string verify;      // verify.model: "essential", "fundamental" or ""
-  double scale_weight = -1;     // sfm.scale_weight_exponent (< 0: default)
-  double final_tolerance = -1;  // sfm.final_function_tolerance (< 0: default)
-  std::string key_images;       // "", klt, pcp or plain
-  FeatureDetector detector = FeatureOptions().detector;  // --detector NAME
   bool fix_distortion = false;  // sfm.refine_extra_params = false
-  unsigned ransac_seed = 0;     // verify.ransac_seed (0: matches in order)
-  double focal_factor = -1;     // focal_guess_factor (< 0: the default)
-  double verify_error = -1;     // verify.max_error_px (< 0: the default)
-  double max_distance = -1;     // matching.max_distance (< 0: the default)
+  std::string key_images;       // "", klt, pcp or plain
+  // Ours: every declared field is a flag (its `ento3d sfm` name), some
+  // under the bench's own names below (docs/tuning.md uses them).
+  SequenceSfmOptions options;
 };
 
 // The data, what runs beside ours, and the repetitions.
@@ -136,10 +116,6 @@ void AddRunFlags(CLI::App& app, Args* args) {
   app.add_flag("--guess-focal", args->guess_focal,
                "Guess the focal length instead of using the given "
                "calibration");
-  app.add_option("--focal-factor", args->focal_factor,
-                 "Guessed focal length / longer image side (<= 0: the "
-                 "default)")
-      ->capture_default_str();
   app.add_flag("--refine-given", args->refine_given,
                "Refine a given calibration instead of holding it fixed");
   app.add_flag("--fix-distortion", args->fix_distortion,
@@ -149,53 +125,38 @@ void AddRunFlags(CLI::App& app, Args* args) {
 
 // Features and the choice of image pairs.
 void AddMatchingFlags(CLI::App& app, Args* args) {
-  app.add_option_function<std::string>(
-         "--detector",
-         [args](const std::string& name) {
-           args->detector = ParseFeatureDetector(name);
-         },
-         "Feature detector")
-      ->check(CLI::IsMember(
-          {"fast", "shi-tomasi", "hessian", "sift", "vlfeat-sift"}))
-      ->default_str(FeatureDetectorName(args->detector));
-  app.add_option("--max-features", args->max_features,
-                 "Most features per image (0: the default)")
+  SequenceSfmOptions& o = args->options;
+  app.add_flag("--root-sift", o.features.root_sift, "RootSIFT descriptors");
+  app.add_option("--contrast", o.features.sift_contrast_threshold,
+                 "SIFT contrast threshold (sift-contrast-threshold)")
       ->capture_default_str();
-  app.add_flag("--root-sift", args->root_sift, "RootSIFT descriptors");
-  app.add_option("--border-margin", args->border_margin,
-                 "Drop points nearer an image border than this many SIGMAS "
-                 "(< 0: the default)")
+  app.add_option("--max-distance", o.matching.max_distance,
+                 "Largest descriptor distance of a match, L2 (0: any; "
+                 "match-max-distance)")
       ->capture_default_str();
-  app.add_option("--contrast", args->contrast,
-                 "SIFT contrast threshold (< 0: the default)")
-      ->capture_default_str();
-  app.add_option("--max-distance", args->max_distance,
-                 "Largest descriptor distance of a match (0: any; < 0: the "
-                 "default)")
-      ->capture_default_str();
-  app.add_option("--partners", args->partners, "Partners preselected per image")
-      ->capture_default_str();
-  app.add_option("--window", args->window,
-                 "Each image is paired with this many following ones (0: "
-                 "the default)")
+  app.add_option("--window", o.pairs.window,
+                 "Each image is paired with this many following ones "
+                 "(match-window)")
       ->capture_default_str();
   app.add_flag_callback(
-      "--quadratic", [args] { args->quadratic = 1; },
+      "--quadratic", [args] { args->options.pairs.quadratic_overlap = true; },
       "Also pair each image with those 2^k after it beyond the window "
       "(COLMAP's quadratic overlap)");
   app.add_flag_callback(
-      "--no-quadratic", [args] { args->quadratic = 0; },
+      "--no-quadratic",
+      [args] { args->options.pairs.quadratic_overlap = false; },
       "Without the quadratic overlap (default: the library's)");
-  app.add_flag("--klt", args->klt, "Match consecutive images by KLT tracking");
-  app.add_flag("--blocks", args->blocks,
+  app.add_flag("--klt", o.track_consecutive,
+               "Match consecutive images by KLT tracking");
+  app.add_flag("--blocks", o.block_match_consecutive,
                "Match consecutive images by block matching");
-  bench::AddOffFlag(app, "--no-pair-loops", &args->pair_loops,
+  bench::AddOffFlag(app, "--no-pair-loops", &o.check_pair_loops,
                     "Keep the verified pairs whose relative rotation no loop "
                     "of pairs confirms");
-  app.add_option("--loop-deg", args->loop_deg,
+  app.add_option("--loop-deg", o.pair_loops.max_loop_deg,
                  "A triangle of pairs is consistent when its composed "
-                 "rotation is within this many degrees of the identity (0: "
-                 "the default)")
+                 "rotation is within this many degrees of the identity "
+                 "(pair-loops-max-loop-deg)")
       ->capture_default_str();
   app.add_option("--key-images", args->key_images,
                  "Select key images first: klt (KLT flow), pcp (principal "
@@ -205,53 +166,81 @@ void AddMatchingFlags(CLI::App& app, Args* args) {
 
 // Two-view verification and the reconstruction's adjustment.
 void AddSfmFlags(CLI::App& app, Args* args) {
-  app.add_option("--verify", args->verify,
-                 "Verification model: essential or fundamental (default: "
-                 "the library's)")
-      ->check(CLI::IsMember({"essential", "fundamental"}));
-  app.add_option("--verify-error", args->verify_error,
-                 "Verification threshold, pixels (<= 0: the default)")
+  SequenceSfmOptions& o = args->options;
+  app.add_option_function<std::string>(
+         "--verify",
+         [args](const std::string& name) {
+           args->options.verify.model = name == "fundamental"
+                                            ? VerificationModel::kFundamental
+                                            : VerificationModel::kEssential;
+         },
+         "Verification model: essential or fundamental (verify-model)")
+      ->check(CLI::IsMember({"essential", "fundamental"}))
+      ->default_str("essential");
+  app.add_option("--verify-error", o.verify.max_error_px,
+                 "Verification threshold, pixels (verify-max-error-px)")
       ->capture_default_str();
-  app.add_option("--ransac-seed", args->ransac_seed,
+  app.add_option("--ransac-seed", o.verify.ransac_seed,
                  "RANSAC sees the matches shuffled by this seed: reruns show "
                  "the spread (0: matches in order)")
       ->capture_default_str();
-  app.add_option("--growth", args->growth,
+  app.add_option("--growth", o.sfm.global_growth_ratio,
                  "A global adjustment runs whenever the part has grown by "
-                 "this factor (0: only at the end; < 0: the default)")
+                 "this factor (0: only at the end; global-growth-ratio)")
       ->capture_default_str();
-  app.add_option("--tolerance", args->tolerance,
-                 "Function tolerance of the intermediate adjustments (< 0: "
-                 "the default)")
+  app.add_option("--tolerance", o.sfm.intermediate_function_tolerance,
+                 "Function tolerance of the intermediate adjustments "
+                 "(intermediate-function-tolerance)")
       ->capture_default_str();
-  app.add_option("--final-tolerance", args->final_tolerance,
-                 "Function tolerance of the final adjustment (<= 0: the "
-                 "default)")
+  app.add_option("--final-tolerance", o.sfm.final_function_tolerance,
+                 "Function tolerance of the final adjustment "
+                 "(final-function-tolerance)")
       ->capture_default_str();
-  app.add_option("--final-rounds", args->final_rounds,
-                 "Rounds of global adjustment and triangulation that end "
-                 "each part (< 0: the default)")
+  app.add_option("--min-angle", o.sfm.min_triangulation_angle_deg,
+                 "Smallest triangulation angle, degrees "
+                 "(min-triangulation-angle-deg)")
       ->capture_default_str();
-  app.add_option("--min-angle", args->min_angle,
-                 "Smallest triangulation angle, degrees (< 0: the default)")
+  app.add_option("--loss-scale", o.sfm.loss_scale_px,
+                 "Scale of the robust loss, pixels (loss-scale-px)")
       ->capture_default_str();
-  app.add_option("--loss", args->loss,
-                 "Robust loss: cauchy, huber or none (default: the "
-                 "library's)")
-      ->check(CLI::IsMember({"cauchy", "huber", "none"}));
-  app.add_option("--loss-scale", args->loss_scale,
-                 "Scale of the robust loss, pixels (< 0: the default)")
+  app.add_option("--max-reproj", o.sfm.max_reprojection_px,
+                 "Largest reprojection error kept, pixels (max-error)")
       ->capture_default_str();
-  app.add_option("--max-reproj", args->max_reproj,
-                 "Largest reprojection error kept, pixels (< 0: the default)")
-      ->capture_default_str();
-  app.add_option("--pnp-error", args->pnp_error,
-                 "Registration (PnP) threshold, pixels (< 0: the default)")
-      ->capture_default_str();
-  app.add_option("--scale-weight", args->scale_weight,
+  app.add_option("--scale-weight", o.sfm.scale_weight_exponent,
                  "Residuals are weighted by their feature's scale to the "
-                 "power -this (0: all the same; < 0: the default)")
+                 "power -this (0: all the same; scale-weight-exponent)")
       ->capture_default_str();
+  app.add_option("--focal-factor", o.focal_guess_factor,
+                 "Guessed focal length / longer image side "
+                 "(focal-guess-factor)")
+      ->capture_default_str();
+  // Every other field under its `ento3d sfm` name.
+  cli::AddOptionFlags(&app, &o, "ento3d sfm",
+                      {"root-sift",
+                       "sift-contrast-threshold",
+                       "match-max-distance",
+                       "match-window",
+                       "quadratic-overlap",
+                       "klt",
+                       "blocks",
+                       "check-pair-loops",
+                       "pair-loops-max-loop-deg",
+                       "key-images",
+                       "key-method",
+                       "pcp-all-points",
+                       "verify-model",
+                       "verify-max-error-px",
+                       "verify-ransac-seed",
+                       "global-growth-ratio",
+                       "intermediate-function-tolerance",
+                       "final-function-tolerance",
+                       "min-triangulation-angle-deg",
+                       "loss-scale-px",
+                       "max-error",
+                       "scale-weight-exponent",
+                       "focal-guess-factor",
+                       "refine-focal-length",
+                       "refine-extra-params"});
 }
 
 void AddFlags(CLI::App& app, Args* args) {
@@ -334,47 +323,10 @@ double PeakMb(int who) {
 void RunOurs(const Args& args, const bench::SequenceDataset& dataset,
              const Camera* camera, Row* row) {
   const Reconstruction* truth = dataset.truth.get();
-  SequenceSfmOptions options;
-  options.pairs.preselect_partners = args.partners;
-  options.check_pair_loops = args.pair_loops;
-  options.track_consecutive = args.klt;
-  options.block_match_consecutive = args.blocks;
-  if (args.window > 0) options.pairs.window = args.window;
-  if (args.quadratic >= 0) options.pairs.quadratic_overlap = args.quadratic;
-  if (args.border_margin >= 0)
-    options.features.border_margin_sigmas = args.border_margin;
-  if (args.max_features > 0) options.features.max_features = args.max_features;
-  options.features.detector = args.detector;
-  options.features.root_sift = args.root_sift;
+  SequenceSfmOptions options = args.options;
   if (camera && !args.refine_given)
     options.sfm.refine_focal_length = options.sfm.refine_extra_params = false;
   if (args.fix_distortion) options.sfm.refine_extra_params = false;
-  if (args.growth >= 0) options.sfm.global_growth_ratio = args.growth;
-  if (args.tolerance >= 0)
-    options.sfm.intermediate_function_tolerance = args.tolerance;
-  if (args.min_angle >= 0)
-    options.sfm.min_triangulation_angle_deg = args.min_angle;
-  if (!args.loss.empty()) options.sfm.loss = args.loss;
-  if (args.loss_scale >= 0) options.sfm.loss_scale_px = args.loss_scale;
-  if (args.contrast >= 0)
-    options.features.sift_contrast_threshold = args.contrast;
-  if (args.max_reproj >= 0) options.sfm.max_reprojection_px = args.max_reproj;
-  if (args.pnp_error >= 0)
-    options.sfm.registration_max_error_px = args.pnp_error;
-  if (args.final_rounds >= 0) options.sfm.final_rounds = args.final_rounds;
-  if (args.focal_factor > 0) options.focal_guess_factor = args.focal_factor;
-  if (args.verify_error > 0) options.verify.max_error_px = args.verify_error;
-  if (args.max_distance >= 0) options.matching.max_distance = args.max_distance;
-  if (args.final_tolerance > 0)
-    options.sfm.final_function_tolerance = args.final_tolerance;
-  if (args.scale_weight >= 0)
-    options.sfm.scale_weight_exponent = args.scale_weight;
-  if (args.verify == "fundamental")
-    options.verify.model = VerificationModel::kFundamental;
-  else if (args.verify == "essential")
-    options.verify.model = VerificationModel::kEssential;
-  options.verify.ransac_seed = args.ransac_seed;
-  if (args.loop_deg > 0) options.pair_loops.max_loop_deg = args.loop_deg;
   if (!args.key_images.empty()) {
     options.select_key_images = true;
     options.key_images.method = args.key_images == "klt"
@@ -605,11 +557,14 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     Row ours;
     ours.method =
-        std::string("ento3d sfm (") + FeatureDetectorName(args.detector) +
-        (args.root_sift ? ", root" : "") + (args.klt ? " + klt" : "") +
-        (args.blocks ? " + blocks" : "") +
+        std::string("ento3d sfm (") +
+        FeatureDetectorName(args.options.features.detector) +
+        (args.options.features.root_sift ? ", root" : "") +
+        (args.options.track_consecutive ? " + klt" : "") +
+        (args.options.block_match_consecutive ? " + blocks" : "") +
         (args.key_images.empty() ? "" : ", " + args.key_images + " keys") +
-        ", queue 15/6" +
+        ", queue " + std::to_string(args.options.sfm.queue_size) + "/" +
+        std::to_string(args.options.sfm.queue_step) +
         (camera ? (args.refine_given ? ", given K refined)" : ", given K)")
                 : ", guessed f)");
     ours.images = images.size();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/model_io.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -86,24 +87,7 @@ void AddReport(CLI::App& app) {
       "maps, the cloud and mesh in a 3D viewer, measurements, step timings "
       "and truth scores");
   cmd->add_option("folder", *folder, "Specimen folder")->required();
-  cmd->add_option("--thumbnail-width", options->thumbnail_width,
-                  "Width of the view thumbnails, pixels")
-      ->capture_default_str();
-  cmd->add_option("--max-views", options->max_views,
-                  "Most views shown per gallery (evenly spaced)")
-      ->capture_default_str();
-  cmd->add_option("--max-cloud-points", options->max_cloud_points,
-                  "Most cloud points sent to the viewer")
-      ->capture_default_str();
-  cmd->add_option("--max-mesh-mb", options->max_mesh_mb,
-                  "Largest mesh.glb inlined, MB")
-      ->capture_default_str();
-  cmd->add_option("--jpeg-quality", options->jpeg_quality,
-                  "JPEG quality of the pictures")
-      ->capture_default_str();
-  cmd->add_option("--viewer-js", options->viewer_js,
-                  "The viewer bundle (default: share/ento3d/ento3d_viewer.js "
-                  "beside bin/, or $ENTO3D_VIEWER_JS)");
+  AddOptionFlags(cmd, options.get(), "Report options");
   cmd->callback([folder, options] { RunReport(*folder, *options); });
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/option_flags.h"
 #include "colmap_bridge/model_io.h"
 #include "colmap_bridge/reconstruction_ply.h"
 #include "core/error.h"
@@ -30,9 +31,7 @@ struct SfmCommandOptions {
   std::string out;      // output folder
   std::string camera;   // COLMAP model folder whose first camera starts
   double focal_px = 0;  // starting focal length (0: EXIF, a guess or --camera)
-  std::string detector = FeatureDetectorName(FeatureOptions().detector);
-  std::string key_method = "klt";  // key image flow: klt | pcp
-  bool text = false;               // text models instead of binary
+  bool text = false;    // text models instead of binary
   bool fix_intrinsics = false;
   SequenceSfmOptions sfm;
 };
@@ -64,13 +63,6 @@ std::vector<fs::path> ListImages(const fs::path& folder) {
 void RunSfm(SfmCommandOptions options) {
   const fs::path folder(options.images);
   const std::vector<fs::path> images = ListImages(folder);
-  options.sfm.features.detector = ParseFeatureDetector(options.detector);
-  Require<OptionError>(
-      options.key_method == "klt" || options.key_method == "pcp",
-      "--key-method ", options.key_method, ": use klt or pcp");
-  options.sfm.key_images.method =
-      options.key_method == "pcp" ? KeyImageMethod::kPrincipalComponentPoints
-                                  : KeyImageMethod::kTracking;
   options.sfm.sfm.refine_focal_length = !options.fix_intrinsics;
   options.sfm.sfm.refine_extra_params = !options.fix_intrinsics;
   std::unique_ptr<Camera> camera;
@@ -174,22 +166,11 @@ void AddSfmCommand(CLI::App& app) {
                   "image's EXIF, else 1.2 x the larger image side)");
   cmd->add_flag("--fix-intrinsics", options->fix_intrinsics,
                 "Hold focal length and distortion instead of refining them");
-  cmd->add_option(
-         "--detector", options->detector,
-         "fast, shi-tomasi, hessian, sift (OpenCV's) or vlfeat-sift (COLMAP's)")
-      ->check(CLI::IsMember(
-          {"fast", "shi-tomasi", "hessian", "sift", "vlfeat-sift"}))
-      ->capture_default_str();
+  // Bare flags (the docs pass them without a value) and flags that set
+  // several fields; every other field of SequenceSfmOptions is a declared
+  // flag (sfm/sequence_sfm.h DescribeOptions).
   cmd->add_flag("--hog", s.features.add_hog,
                 "Append HOG descriptors (mixed features)");
-  cmd->add_option("--max-features", s.features.max_features,
-                  "Most features per image")
-      ->capture_default_str();
-  cmd->add_option("--border-margin", s.features.border_margin_sigmas,
-                  "SIFT points nearer an image border than this many of "
-                  "their sigmas are dropped (the blur sees the padding)")
-      ->check(CLI::Range(0.0, 20.0))
-      ->capture_default_str();
   cmd->add_flag("--root-sift", s.features.root_sift,
                 "RootSIFT descriptors (square roots of L1-normalised "
                 "histograms, as COLMAP) instead of L2-normalised ones");
@@ -200,9 +181,6 @@ void AddSfmCommand(CLI::App& app) {
                 "Match consecutive images by block matching (SAD of zero-mean "
                 "blocks around the keypoints, short baselines) instead of "
                 "descriptors; not with --klt");
-  cmd->add_option("--match-window", s.pairs.window,
-                  "Each image is matched with this many following ones")
-      ->capture_default_str();
   cmd->add_flag("--close-loop", s.pairs.close_loop,
                 "Also match the last images with the first (rings)");
   cmd->add_flag("--quadratic-overlap,!--no-quadratic-overlap",
@@ -210,34 +188,12 @@ void AddSfmCommand(CLI::App& app) {
                 "Also match each image with those 2^k after it beyond the "
                 "window (16, 32, 64, ...), as COLMAP's sequential matcher")
       ->capture_default_str();
-  cmd->add_option("--partners", s.pairs.preselect_partners,
-                  "Also match each image with its N best partners found by "
-                  "matching the finest features of all pairs (0: off)")
-      ->capture_default_str();
   cmd->add_flag("--key-images", s.select_key_images,
                 "Select key images first (dense sequences)");
-  cmd->add_option("--key-method", options->key_method,
-                  "How --key-images measures the motion from the last key "
-                  "image: klt (tracked corners) or pcp (the features' three "
-                  "principal component points, the UAV paper's compression)")
-      ->capture_default_str();
-  cmd->add_option("--queue", s.sfm.queue_size,
-                  "m: images in the local adjustment's queue")
-      ->capture_default_str();
-  cmd->add_option("--step", s.sfm.queue_step,
-                  "k: new images between local adjustments")
-      ->capture_default_str();
-  cmd->add_option("--min-common", s.sfm.min_common_points,
-                  "Fewest reconstructed points to register an image")
-      ->capture_default_str();
-  cmd->add_option("--max-error", s.sfm.max_reprojection_px,
-                  "Observations reprojecting farther are not used, pixels")
-      ->capture_default_str();
-  cmd->add_option("--pnp-error", s.sfm.registration_max_error_px,
-                  "RANSAC threshold of each new image's PnP, pixels")
-      ->capture_default_str();
-  cmd->add_option("--threads", s.sfm.num_threads, "Ceres threads")
-      ->capture_default_str();
+  AddOptionFlags(
+      cmd, &s, "Structure from motion",
+      {"hog", "root-sift", "klt", "blocks", "close-loop", "quadratic-overlap",
+       "key-images", "refine-focal-length", "refine-extra-params"});
   cmd->add_flag("--text", options->text, "Write text models (default: binary)");
   cmd->callback([options] { RunSfm(*options); });
 }

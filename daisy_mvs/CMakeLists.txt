@@ -31,11 +31,15 @@ ento3d_add_test(daisy_mvs image_preparation SOURCES image_preparation_test.cc LI
 # sanitized, 94 s instead of 317 s); under the sanitizers its two accuracy
 # tests on the 40-view sphere
 # at strides 3 and 6 are left out (WritesOutputs, BadViews... and
-# SplitRuns... run the same matching, carving and fusion at stride 8).
+# SplitRuns... run the same matching, carving and fusion at stride 8), and
+# so is the one that runs colmap's stereo_fusion on the maps (42 s, most of
+# it in colmap, which is not sanitized; ColmapMapLayout... checks the maps'
+# layout there).
 ento3d_add_test(daisy_mvs daisy_mvs SOURCES daisy_mvs_test.cc LIBS ento3d_daisy_mvs
                 SHARDS 3 COST 60 HEAVY_TEST_CODE
                 SANITIZE_SKIP DaisyMvs.RecoversSphereDepth
-                              DaisyMvs.SearchCarvingKeepsTheDepthsAndSkipsSamples)
+                              DaisyMvs.SearchCarvingKeepsTheDepthsAndSkipsSamples
+                              DaisyMvs.ColmapStereoFusionReadsTheMaps)
 ento3d_add_test(daisy_mvs depth_consistency SOURCES depth_consistency_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs thin_part_depth SOURCES thin_part_depth_test.cc LIBS ento3d_daisy_mvs)
 ento3d_add_test(daisy_mvs view_depth SOURCES view_depth_test.cc LIBS ento3d_daisy_mvs)

@@ -54,13 +54,28 @@ ento3d_add_test(sfm principal_component_points SOURCES principal_component_point
 ento3d_add_test(sfm pair_selection SOURCES pair_selection_test.cc LIBS ento3d_sfm)
 # Two shards; sanitized, the narrow field of view's 100-image sequence is
 # left out (the other cases run the same incremental SfM on shorter ones).
+# Under the sanitizers the four tests that compare option variants on the
+# same 30-view scene (loose intermediate adjustments, growth-ratio global
+# adjustments, detection-scale weights, the outlier filter: 100 s of the
+# sanitized run) are left out; RegistersAWholeSequenceAccurately and
+# StartsWithAWrongFocalLengthAndRefinesIt run the same registration,
+# adjustment and filtering code there.
 ento3d_add_test(sfm image_queue_sfm SOURCES image_queue_sfm_test.cc LIBS ento3d_sfm
                 SHARDS 2 COST 30 HEAVY_TEST_CODE
-                SANITIZE_SKIP ImageQueueSfmTest.NarrowFieldOfViewDoesNotStartFlipped)
+                SANITIZE_SKIP ImageQueueSfmTest.NarrowFieldOfViewDoesNotStartFlipped
+                              ImageQueueSfmTest.LooseIntermediateAdjustmentsEndAsAccurate
+                              ImageQueueSfmTest.GlobalAdjustmentsAsThePartGrowsFixAWrongFocalEarly
+                              ImageQueueSfmTest.WeightingByDetectionScaleGivesBetterPoses
+                              ImageQueueSfmTest.ObservationsOffByAFewPixelsAreLeftOut)
 ento3d_add_test(sfm sequence_sfm SOURCES sequence_sfm_test.cc LIBS ento3d_sfm)
-# Needs ../shared/datasets (Kermit); skips without it.
-ento3d_add_test(sfm sequence_reconnect SOURCES sequence_reconnect_test.cc LIBS ento3d_sfm
-                COST 27)
+# Needs ../shared/datasets (Kermit); skips without it. Release build only:
+# SfM of 11 real photographs took 65 s sanitized. Its matching, pair
+# selection and image-queue code run sanitized in the tests above; the
+# reconnection round of RunSequenceSfm runs only here.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  ento3d_add_test(sfm sequence_reconnect SOURCES sequence_reconnect_test.cc
+                  LIBS ento3d_sfm COST 27)
+endif()
 ento3d_add_test(sfm rig_refinement_rounds SOURCES rig_refinement_rounds_test.cc synthetic_tracks.cc
                 LIBS ento3d_sfm nlohmann_json::nlohmann_json)
 # Writes the EXIF of its test images with libexif.

@@ -127,17 +127,26 @@ std::vector<int> BestBlocks(const Blocks& from, const Blocks& to,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<BlockMatchOptions>* set) {
+  using O = BlockMatchOptions;
+  set->Add("block-px", &O::block_px,
+           "Side of the compared blocks, pixels (odd)")
+      .Range(3, 51);
+  set->Add("max-shift-px", &O::max_shift_px,
+           "Largest displacement of a point between the two images, pixels")
+      .Range(1, 1000);
+  set->Add("ratio", &O::ratio,
+           "The best SAD must be below this fraction of the second best")
+      .Above(0)
+      .AtMost(1);
+  set->Add("mutual", &O::mutual,
+           "Keep a match only when each point is the other's best block");
+}
+
 bool BlockMatchOptions::Check(std::string* error) const {
-  if (block_px < 3 || block_px > 51 || block_px % 2 == 0) {
-    *error = StrCat("block_px = ", block_px, ": must be odd, in [3, 51]");
-    return false;
-  }
-  if (!(max_shift_px >= 1 && max_shift_px <= 1000)) {
-    *error = StrCat("max_shift_px = ", max_shift_px, ": must lie in [1, 1000]");
-    return false;
-  }
-  if (!(ratio > 0 && ratio <= 1)) {
-    *error = StrCat("block ratio = ", ratio, ": must lie in (0, 1]");
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (block_px % 2 == 0) {
+    *error = StrCat("block-px = ", block_px, ": must be odd");
     return false;
   }
   return true;

@@ -14,6 +14,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct BlockMatchOptions {
@@ -28,6 +30,10 @@ struct BlockMatchOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<BlockMatchOptions>* set);
 
 // `gray_a`, `gray_b`: 8-bit grey images of one size; `a`, `b`: their
 // keypoints (OpenCV's pixel convention). Points whose block leaves the

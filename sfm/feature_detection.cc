@@ -195,41 +195,53 @@ std::string FeatureDetectorName(FeatureDetector detector) {
   return "?";
 }
 
+void DescribeOptions(OptionSet<FeatureOptions>* set) {
+  using O = FeatureOptions;
+  set->AddChoice("detector", &O::detector,
+                 {"fast", "shi-tomasi", "hessian", "sift", "vlfeat-sift"},
+                 "Feature detector: fast, shi-tomasi, hessian, sift (OpenCV's) "
+                 "or vlfeat-sift (COLMAP's)");
+  set->Add("max-features", &O::max_features, "Most features per image")
+      .AtLeast(8);
+  set->Add("hog", &O::add_hog, "Append HOG descriptors (mixed features)");
+  set->Add("hog-weight", &O::hog_weight,
+           "Weight of the HOG part against the main descriptor (ratio)")
+      .Above(0);
+  set->Add("fast-threshold", &O::fast_threshold,
+           "FAST segment-test intensity threshold (grey levels)")
+      .Range(1, 254);
+  set->Add("shi-tomasi-quality", &O::shi_tomasi_quality,
+           "Shi-Tomasi quality level, relative to the strongest corner")
+      .Above(0)
+      .Below(1);
+  set->Add("min-distance-px", &O::min_distance_px,
+           "Corners closer than this are suppressed, pixels")
+      .AtLeast(0);
+  set->Add("hessian-threshold", &O::hessian_threshold,
+           "Hessian detector threshold on the area-normalised determinant "
+           "(image in [0, 1])")
+      .AtLeast(0);
+  set->Add("hessian-octaves", &O::hessian_octaves,
+           "Octaves of the Hessian detector's box-filter scale space")
+      .Range(1, 6);
+  set->Add("sift-contrast-threshold", &O::sift_contrast_threshold,
+           "SIFT contrast threshold (VLFeat's peak threshold is a third)")
+      .Above(0)
+      .Below(1);
+  set->Add("border-margin", &O::border_margin_sigmas,
+           "SIFT points nearer an image border than this many of their "
+           "sigmas are dropped (the blur sees the padding)")
+      .Range(0, 20);
+  set->Add("corner-size-px", &O::corner_size_px,
+           "Descriptor support diameter of corner detectors, pixels")
+      .AtLeast(2);
+  set->Add("root-sift", &O::root_sift,
+           "RootSIFT descriptors (square roots of L1-normalised histograms, "
+           "as COLMAP) instead of L2-normalised ones");
+}
+
 bool FeatureOptions::Check(std::string* error) const {
-  if (max_features < 8) {
-    *error = StrCat("max features ", max_features, " must be >= 8");
-    return false;
-  }
-  if (!(hog_weight > 0) || !std::isfinite(hog_weight)) {
-    *error = StrCat("HOG weight ", hog_weight, " must be > 0");
-    return false;
-  }
-  if (fast_threshold < 1 || fast_threshold > 254) {
-    *error = StrCat("FAST threshold ", fast_threshold, " must be in 1..254");
-    return false;
-  }
-  if (!(shi_tomasi_quality > 0 && shi_tomasi_quality < 1)) {
-    *error =
-        StrCat("Shi-Tomasi quality ", shi_tomasi_quality, " must be in (0, 1)");
-    return false;
-  }
-  if (!(sift_contrast_threshold > 0 && sift_contrast_threshold < 1)) {
-    *error = StrCat("SIFT contrast threshold ", sift_contrast_threshold,
-                    " must be in (0, 1)");
-    return false;
-  }
-  if (!(border_margin_sigmas >= 0 && border_margin_sigmas <= 20)) {
-    *error = StrCat("border margin ", border_margin_sigmas,
-                    " sigmas must be in [0, 20]");
-    return false;
-  }
-  if (!(min_distance_px >= 0) || !(corner_size_px >= 2)) {
-    *error = StrCat("min distance ", min_distance_px, " must be >= 0 and ",
-                    "corner size ", corner_size_px, " >= 2 pixels");
-    return false;
-  }
-  HessianDetectorOptions hessian{hessian_threshold, hessian_octaves};
-  return hessian.Check(error);
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::vector<int> KeypointOrder(

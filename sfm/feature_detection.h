@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 enum class FeatureDetector { kFast, kShiTomasi, kHessian, kSift, kVlfeatSift };
@@ -62,6 +64,10 @@ struct FeatureOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<FeatureOptions>* set);
 
 struct ImageFeatures {
   // Keypoints in OpenCV's pixel convention (centre of the top-left pixel at

@@ -122,32 +122,46 @@ std::vector<std::pair<int, int>> MatchNearestPoints(
   return pairs;
 }
 
+void DescribeOptions(OptionSet<MatchOptions>* set) {
+  using O = MatchOptions;
+  set->Add("ratio", &O::ratio,
+           "Lowe's ratio: best descriptor distance below this fraction of "
+           "the second best")
+      .Above(0)
+      .AtMost(1);
+  set->Add("mutual", &O::mutual,
+           "Keep a match only when each point is the other's nearest "
+           "neighbour");
+  set->Add("max-distance", &O::max_distance,
+           "Largest descriptor distance of a match, L2 (0: any)")
+      .AtLeast(0);
+}
+
 bool MatchOptions::Check(std::string* error) const {
-  if (!(ratio > 0 && ratio <= 1)) {
-    *error = StrCat("match ratio ", ratio, " must be in (0, 1]");
-    return false;
-  }
-  if (!(max_distance >= 0) || !std::isfinite(max_distance)) {
-    *error = StrCat("match distance ", max_distance, " must be >= 0");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
+}
+
+void DescribeOptions(OptionSet<VerifyOptions>* set) {
+  using O = VerifyOptions;
+  set->AddChoice("model", &O::model, {"essential", "fundamental"},
+                 "Verification model: essential (normalised coordinates) or "
+                 "fundamental (pixels)");
+  set->Add("max-error-px", &O::max_error_px,
+           "RANSAC inlier threshold (epipolar distance), pixels")
+      .Above(0);
+  set->Add("confidence", &O::confidence, "RANSAC confidence (probability)")
+      .Above(0)
+      .Below(1);
+  set->Add("min-inliers", &O::min_inliers,
+           "Fewest inliers for a pair to count as verified")
+      .AtLeast(8);
+  set->Add("ransac-seed", &O::ransac_seed,
+           "RANSAC sees the matches shuffled by this seed (0: in order)")
+      .AtLeast(0);
 }
 
 bool VerifyOptions::Check(std::string* error) const {
-  if (!(max_error_px > 0) || !std::isfinite(max_error_px)) {
-    *error = StrCat("verification error ", max_error_px, " px must be > 0");
-    return false;
-  }
-  if (!(confidence > 0 && confidence < 1)) {
-    *error = StrCat("RANSAC confidence ", confidence, " must be in (0, 1)");
-    return false;
-  }
-  if (min_inliers < 8) {
-    *error = StrCat("minimum inliers ", min_inliers, " must be >= 8");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::vector<std::pair<int, int>> MatchDescriptors(const cv::Mat& a,

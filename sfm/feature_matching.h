@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct MatchOptions {
@@ -23,6 +25,10 @@ struct MatchOptions {
   double max_distance = 0;
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<MatchOptions>* set);
 
 // Index pairs (into a's rows, into b's rows). Descriptors are CV_32F rows
 // of equal width; empty inputs give no matches.
@@ -59,9 +65,13 @@ struct VerifyOptions {
   // shuffled by this seed: OpenCV's RANSAC draws its samples from a fixed
   // seed, so only a different order gives different draws, and reruns with
   // several seeds show how much a reconstruction depends on them.
-  unsigned ransac_seed = 0;
+  int ransac_seed = 0;
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<VerifyOptions>* set);
 
 struct VerifiedPair {
   std::vector<std::pair<int, int>> inliers;         // subset of the matches

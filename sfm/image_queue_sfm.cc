@@ -452,67 +452,93 @@ class PartBuilder {
 
 }  // namespace
 
+void DescribeOptions(OptionSet<ImageQueueSfmOptions>* set) {
+  using O = ImageQueueSfmOptions;
+  set->Add("queue", &O::queue_size, "m: images in the local adjustment's queue")
+      .AtLeast(2);
+  set->Add("step", &O::queue_step, "k: new images between local adjustments")
+      .AtLeast(1);
+  set->Add("min-common", &O::min_common_points,
+           "Fewest reconstructed points to register an image")
+      .AtLeast(6);
+  set->Add("init-max-partners", &O::init_max_partners,
+           "Next images tried as the initial pair's partner")
+      .AtLeast(1);
+  set->Add("init-min-angle-deg", &O::init_min_angle_deg,
+           "Median triangulation angle the initial pair needs, degrees")
+      .AtLeast(0);
+  set->Add("init-max-error-px", &O::init_max_error_px,
+           "RANSAC threshold of the initial pair's essential matrix, pixels")
+      .Above(0);
+  set->Add("max-error", &O::max_reprojection_px,
+           "Observations reprojecting farther are not used, pixels")
+      .Above(0);
+  set->Add("pnp-error", &O::registration_max_error_px,
+           "RANSAC threshold of each new image's PnP, pixels")
+      .Above(0);
+  set->Add("min-triangulation-angle-deg", &O::min_triangulation_angle_deg,
+           "Points seen under a smaller angle are not triangulated, degrees")
+      .AtLeast(0);
+  set->Add("candidates-per-round", &O::candidates_per_round,
+           "Candidate images tried in a round before the part ends")
+      .AtLeast(1);
+  set->Add("refine-focal-length", &O::refine_focal_length,
+           "Refine the focal length in the global adjustment");
+  set->Add("refine-extra-params", &O::refine_extra_params,
+           "Refine the distortion in the global adjustment");
+  set->Add("scale-weight-exponent", &O::scale_weight_exponent,
+           "Residuals are weighted by their feature's scale to the power "
+           "-this (0: all the same)")
+      .Range(0, 2);
+  set->Add("loss", &O::loss,
+           "Robust loss of the adjustments: cauchy, huber or none");
+  set->Add("loss-scale-px", &O::loss_scale_px,
+           "Scale of the robust loss, pixels")
+      .Above(0);
+  set->Add("global-growth-ratio", &O::global_growth_ratio,
+           "A global adjustment runs whenever the part has grown by this "
+           "factor (0: only at the end; else > 1)")
+      .AtLeast(0)
+      .AtMost(100);
+  set->Add("final-rounds", &O::final_rounds,
+           "Rounds of global adjustment and triangulation that end a part")
+      .Range(1, 10);
+  set->Add("intermediate-function-tolerance",
+           &O::intermediate_function_tolerance,
+           "Local and growing global adjustments stop below this relative "
+           "cost change")
+      .Above(0)
+      .Below(1);
+  set->Add("final-function-tolerance", &O::final_function_tolerance,
+           "The final adjustments stop below this relative cost change")
+      .Above(0)
+      .Below(1);
+  set->Add("local-iterations", &O::local_iterations,
+           "Solver iterations of a local adjustment")
+      .AtLeast(1);
+  set->Add("global-iterations", &O::global_iterations,
+           "Solver iterations of a global adjustment")
+      .AtLeast(1);
+  set->Add("threads", &O::num_threads, "Ceres threads").AtLeast(1);
+  set->Add("min-part-images", &O::min_part_images,
+           "Parts with fewer registered images are dropped")
+      .AtLeast(2);
+}
+
 bool ImageQueueSfmOptions::Check(std::string* error) const {
-  if (queue_size < 2 || queue_step < 1 || queue_step > queue_size) {
-    *error = StrCat("queue of ", queue_size, " images advancing by ",
-                    queue_step, ": need m >= 2 and 1 <= k <= m");
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (queue_step > queue_size) {
+    *error = StrCat("step = ", queue_step, ", queue = ", queue_size,
+                    ": the step must be <= the queue");
     return false;
   }
-  if (min_common_points < 6) {
-    *error = StrCat("min common points ", min_common_points,
-                    " must be >= 6 (PnP needs them)");
+  if (!IsKnownLoss(loss)) {
+    *error = StrCat("loss = ", loss, ": use cauchy, huber or none");
     return false;
   }
-  if (init_max_partners < 1 || candidates_per_round < 1 ||
-      min_part_images < 2) {
-    *error =
-        StrCat("init partners ", init_max_partners,
-               " must be >= 1, candidates per round ", candidates_per_round,
-               " >= 1, part images ", min_part_images, " >= 2");
-    return false;
-  }
-  if (!(max_reprojection_px > 0) || !(registration_max_error_px > 0) ||
-      !(init_max_error_px > 0) || !(init_min_angle_deg >= 0) ||
-      !(min_triangulation_angle_deg >= 0)) {
-    *error = StrCat("reprojection threshold ", max_reprojection_px,
-                    " px, registration threshold ", registration_max_error_px,
-                    " px and initial pair threshold ", init_max_error_px,
-                    " px must be > 0 and angles ", init_min_angle_deg, ", ",
-                    min_triangulation_angle_deg, " degrees >= 0");
-    return false;
-  }
-  if (!(scale_weight_exponent >= 0 && scale_weight_exponent <= 2)) {
-    *error = StrCat("scale weight exponent ", scale_weight_exponent,
-                    " must be in [0, 2]");
-    return false;
-  }
-  if (!IsKnownLoss(loss) || !(loss_scale_px > 0)) {
-    *error = StrCat("loss '", loss, "' with scale ", loss_scale_px,
-                    ": use cauchy, huber or none with a scale > 0");
-    return false;
-  }
-  if (!(global_growth_ratio == 0 ||
-        (global_growth_ratio > 1 && global_growth_ratio <= 100)) ||
-      final_rounds < 1 || final_rounds > 10) {
-    *error = StrCat("global growth ratio ", global_growth_ratio,
-                    " must be 0 (off) or in (1, 100], final rounds ",
-                    final_rounds, " in [1, 10]");
-    return false;
-  }
-  if (!(intermediate_function_tolerance > 0 &&
-        intermediate_function_tolerance < 1)) {
-    *error = StrCat("intermediate function tolerance ",
-                    intermediate_function_tolerance, " must be in (0, 1)");
-    return false;
-  }
-  if (!(final_function_tolerance > 0 && final_function_tolerance < 1)) {
-    *error = StrCat("final function tolerance ", final_function_tolerance,
-                    " must be in (0, 1)");
-    return false;
-  }
-  if (local_iterations < 1 || global_iterations < 1 || num_threads < 1) {
-    *error = StrCat("iterations ", local_iterations, "/", global_iterations,
-                    " and threads ", num_threads, " must be >= 1");
+  if (global_growth_ratio != 0 && !(global_growth_ratio > 1)) {
+    *error = StrCat("global-growth-ratio = ", global_growth_ratio,
+                    ": must be 0 (off) or > 1");
     return false;
   }
   return true;

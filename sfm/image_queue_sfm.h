@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "core/camera.h"
+#include "core/option_set.h"
 #include "core/reconstruction.h"
 #include "core/types.h"
 
@@ -111,6 +112,10 @@ struct ImageQueueSfmOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<ImageQueueSfmOptions>* set);
 
 struct SfmPart {
   std::string name;               // "0", "1", ... in sequence order

@@ -231,7 +231,7 @@ TEST(ImageQueueSfmTest, GlobalAdjustmentsAsThePartGrowsFixAWrongFocalEarly) {
   bad.global_growth_ratio = 0.5;
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
-  EXPECT_NE(message.find("growth ratio"), std::string::npos);
+  EXPECT_NE(message.find("global-growth-ratio"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
@@ -265,7 +265,7 @@ TEST(ImageQueueSfmTest, LooseIntermediateAdjustmentsEndAsAccurate) {
   bad = ImageQueueSfmOptions();
   bad.final_function_tolerance = 1;
   EXPECT_FALSE(bad.Check(&message));
-  EXPECT_NE(message.find("final function tolerance"), std::string::npos);
+  EXPECT_NE(message.find("final-function-tolerance"), std::string::npos);
 }
 
 // The scene reconstructed with `options` (from the true camera) as one
@@ -301,7 +301,7 @@ TEST(ImageQueueSfmTest, WeightingByDetectionScaleGivesBetterPoses) {
   bad.scale_weight_exponent = -1;
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
-  EXPECT_NE(message.find("scale weight"), std::string::npos);
+  EXPECT_NE(message.find("scale-weight-exponent"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, ObservationsOffByAFewPixelsAreLeftOut) {
@@ -322,7 +322,7 @@ TEST(ImageQueueSfmTest, ObservationsOffByAFewPixelsAreLeftOut) {
   bad.registration_max_error_px = 0;
   std::string message;
   EXPECT_FALSE(bad.Check(&message));
-  EXPECT_NE(message.find("registration threshold 0"), std::string::npos);
+  EXPECT_NE(message.find("pnp-error = 0"), std::string::npos);
 }
 
 TEST(ImageQueueSfmTest, RejectsBadInput) {

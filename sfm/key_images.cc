@@ -39,20 +39,31 @@ KeyFlow FlowFromLengths(std::vector<double> lengths, size_t points) {
   return flow;
 }
 
+void DescribeOptions(OptionSet<KeyImageOptions>* set) {
+  using O = KeyImageOptions;
+  set->AddChoice("method", &O::method, {"klt", "pcp"},
+                 "How --key-images measures the motion from the last key "
+                 "image: klt (tracked corners) or pcp (the features' three "
+                 "principal component points, the UAV paper's compression)");
+  set->Add("min-flow-fraction", &O::min_flow_fraction,
+           "Median flow, as a fraction of the image diagonal, that makes a "
+           "frame the next key image")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("min-tracked-fraction", &O::min_tracked_fraction,
+           "Below this share of points found again, the frame before "
+           "becomes the key image (fraction)")
+      .AtLeast(0)
+      .Below(1);
+  set->Add("corners", &O::corners, "Corners tracked from each key image")
+      .AtLeast(10);
+  set->Add("max-width", &O::max_width,
+           "Images are tracked at most this wide, pixels")
+      .AtLeast(64);
+}
+
 bool KeyImageOptions::Check(std::string* error) const {
-  if (!(min_flow_fraction >= 0 && min_flow_fraction < 1) ||
-      !(min_tracked_fraction >= 0 && min_tracked_fraction < 1)) {
-    *error = StrCat("key image flow fraction ", min_flow_fraction,
-                    " and tracked fraction ", min_tracked_fraction,
-                    " must be in [0, 1)");
-    return false;
-  }
-  if (corners < 10 || max_width < 64) {
-    *error = StrCat("key image corners ", corners, " must be >= 10 and width ",
-                    max_width, " >= 64");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 KeyImageSelection SelectKeyImages(const std::vector<cv::Mat>& frames,

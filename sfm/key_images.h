@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 enum class KeyImageMethod {
@@ -36,6 +38,10 @@ struct KeyImageOptions {
   int max_width = 640;
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<KeyImageOptions>* set);
 
 struct KeyImageSelection {
   std::vector<int> keys;     // indices into the frames, ascending

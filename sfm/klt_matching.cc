@@ -8,18 +8,35 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<KltMatchOptions>* set) {
+  using O = KltMatchOptions;
+  set->Add("window-px", &O::window_px,
+           "Side of the Lucas-Kanade window, pixels (odd)")
+      .Range(5, 101);
+  set->Add("pyramid-levels", &O::pyramid_levels,
+           "Pyramid levels above the full image")
+      .Range(0, 8);
+  set->Add("forward-backward-px", &O::forward_backward_px,
+           "Largest distance between a point and its track there and back, "
+           "pixels")
+      .Above(0);
+  set->Add("min-patch-correlation", &O::min_patch_correlation,
+           "Least normalised cross-correlation of the patches around a point "
+           "and its track")
+      .AtLeast(-1)
+      .Below(1);
+  set->Add("patch-px", &O::patch_px, "Side of the correlated patches, pixels")
+      .Range(3, 51);
+  set->Add("max-snap-px", &O::max_snap_px,
+           "Largest distance from the tracked position to the matched "
+           "keypoint, pixels")
+      .Above(0);
+}
+
 bool KltMatchOptions::Check(std::string* error) const {
-  if (window_px < 5 || window_px > 101 || window_px % 2 == 0 ||
-      pyramid_levels < 0 || pyramid_levels > 8 || !(forward_backward_px > 0) ||
-      !(max_snap_px > 0) || patch_px < 3 || patch_px > 51 ||
-      !(min_patch_correlation >= -1 && min_patch_correlation < 1)) {
-    *error = StrCat("klt: window ", window_px, " px, ", pyramid_levels,
-                    " levels, forward-backward ", forward_backward_px,
-                    " px, snap ", max_snap_px, " px, patch ", patch_px,
-                    " px, correlation ", min_patch_correlation,
-                    ": use an odd window of 5..101, 0..8 levels, positive "
-                    "distances, a patch of 3..51 px and a correlation in "
-                    "[-1, 1)");
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  if (window_px % 2 == 0) {
+    *error = StrCat("window-px = ", window_px, ": must be odd");
     return false;
   }
   return true;

@@ -17,6 +17,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 struct KltMatchOptions {
@@ -35,6 +37,10 @@ struct KltMatchOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<KltMatchOptions>* set);
 
 // `gray_a`, `gray_b`: 8-bit grey images of one size; `a`, `b`: their
 // keypoints (OpenCV's pixel convention). Returns (index in a, index in b).

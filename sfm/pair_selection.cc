@@ -11,17 +11,37 @@
 
 namespace ento3d {
 
+void DescribeOptions(OptionSet<PairSelectionOptions>* set) {
+  using O = PairSelectionOptions;
+  set->Add("match-window", &O::window,
+           "Each image is matched with this many following ones (images)")
+      .AtLeast(0);
+  set->Add("close-loop", &O::close_loop,
+           "Also match the last images with the first (rings)");
+  set->Add("quadratic-overlap", &O::quadratic_overlap,
+           "Also match each image with those 2^k after it beyond the "
+           "window (16, 32, 64, ...), as COLMAP's sequential matcher");
+  set->Add("partners", &O::preselect_partners,
+           "Also match each image with its N best partners found by "
+           "matching the finest features of all pairs (0: off)")
+      .AtLeast(0);
+  set->Add("preselect-features", &O::preselect_features,
+           "Features per image the partner preselection matches")
+      .AtLeast(8);
+  set->Add("preselect-finest", &O::preselect_finest,
+           "The preselection matches the finest-scale features rather than "
+           "the strongest");
+  set->Add("preselect-min-matches", &O::preselect_min_matches,
+           "Fewest preselection matches a partner needs")
+      .AtLeast(1);
+}
+
 bool PairSelectionOptions::Check(std::string* error) const {
-  if (window < 0 || preselect_partners < 0 || preselect_features < 8 ||
-      preselect_min_matches < 1) {
-    *error = StrCat("pair selection: window ", window, " and partners ",
-                    preselect_partners, " must be >= 0, features ",
-                    preselect_features, " >= 8, min matches ",
-                    preselect_min_matches, " >= 1");
-    return false;
-  }
+  if (!CheckDeclaredRanges(*this, error)) return false;
   if (window == 0 && preselect_partners == 0) {
-    *error = "pair selection: give a match window or preselection partners";
+    *error =
+        "match-window = 0, partners = 0: give a match window or "
+        "preselection partners";
     return false;
   }
   return true;
@@ -88,14 +108,20 @@ std::vector<std::pair<int, int>> SelectPairs(
   return {pairs.begin(), pairs.end()};
 }
 
+void DescribeOptions(OptionSet<PairConsistencyOptions>* set) {
+  using O = PairConsistencyOptions;
+  set->Add("max-loop-deg", &O::max_loop_deg,
+           "A triangle of pairs is consistent when its composed rotation is "
+           "within this angle of the identity, degrees")
+      .Above(0)
+      .Below(180);
+  set->Add("min-unchecked-inliers", &O::min_unchecked_inliers,
+           "Fewest inliers to keep a pair in no triangle")
+      .AtLeast(0);
+}
+
 bool PairConsistencyOptions::Check(std::string* error) const {
-  if (!(max_loop_deg > 0 && max_loop_deg < 180) || min_unchecked_inliers < 0) {
-    *error = StrCat("pair loop check: angle ", max_loop_deg,
-                    " degrees must be in (0, 180) and unchecked inliers ",
-                    min_unchecked_inliers, " >= 0");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::vector<bool> ConsistentPairs(const std::vector<PairGeometry>& pairs,

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "core/option_set.h"
 #include "sfm/feature_detection.h"
 #include "sfm/feature_matching.h"
 
@@ -46,6 +47,10 @@ struct PairSelectionOptions {
   bool Check(std::string* error) const;
 };
 
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<PairSelectionOptions>* set);
+
 // Pairs (a < b), sorted, without repeats. Unless preselect_finest,
 // `features` must be sorted by decreasing response (DetectFeatures returns
 // them so).
@@ -73,6 +78,10 @@ struct PairConsistencyOptions {
   int min_unchecked_inliers = 40;
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<PairConsistencyOptions>* set);
 
 // Per pair, whether to keep it: a pair in at least one triangle is kept
 // when one of its triangles is consistent (a wrong pair spoils all of its

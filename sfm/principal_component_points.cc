@@ -33,13 +33,19 @@ std::array<Eigen::Vector2d, 3> ComputePrincipalComponentPoints(
   return pcps;
 }
 
+void DescribeOptions(OptionSet<PcpFlowOptions>* set) {
+  using O = PcpFlowOptions;
+  set->Add("points-per-pcp", &O::points_per_pcp,
+           "Keypoints nearest to each principal component point that "
+           "represent it")
+      .Range(1, 1000);
+  set->Add("all-points", &O::all_points,
+           "Match every keypoint (plain matching) instead of the PCPs'");
+  set->Include("match", &O::matching);
+}
+
 bool PcpFlowOptions::Check(std::string* error) const {
-  if (points_per_pcp < 1 || points_per_pcp > 1000) {
-    *error =
-        StrCat("points_per_pcp = ", points_per_pcp, ": must lie in [1, 1000]");
-    return false;
-  }
-  return matching.Check(error);
+  return CheckDeclaredRanges(*this, error);
 }
 
 KeyFlow MeasurePcpFlow(const ImageFeatures& from, const ImageFeatures& to,

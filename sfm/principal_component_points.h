@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "core/option_set.h"
 #include "sfm/feature_detection.h"
 #include "sfm/feature_matching.h"
 #include "sfm/key_images.h"
@@ -35,6 +36,10 @@ struct PcpFlowOptions {
   MatchOptions matching;  // ratio test (the mutual check is not used)
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<PcpFlowOptions>* set);
 
 // Median displacement (pixels) of the matched PCP neighbours from `from`
 // to `to`, and the share of them matched.

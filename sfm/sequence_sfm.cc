@@ -90,7 +90,44 @@ Eigen::Matrix3d RotationOfPair(const std::vector<Eigen::Vector2d>& a,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<SequenceSfmOptions>* set) {
+  using O = SequenceSfmOptions;
+  set->Include("", &O::features);
+  set->Include("match", &O::matching);
+  set->Add("klt", &O::track_consecutive,
+           "Match consecutive images by KLT tracking (video-like sequences "
+           "with small motion)");
+  set->Include("klt", &O::klt);
+  set->Add("blocks", &O::block_match_consecutive,
+           "Match consecutive images by block matching (SAD of zero-mean "
+           "blocks around the keypoints, short baselines) instead of "
+           "descriptors; not with --klt");
+  set->Include("blocks", &O::blocks);
+  set->Include("verify", &O::verify);
+  set->Include("", &O::sfm);
+  set->Add("key-images", &O::select_key_images,
+           "Select key images first (dense sequences)");
+  set->Include("key", &O::key_images);
+  set->Include("pcp", &O::pcp);
+  set->Include("", &O::pairs);
+  set->Add("check-pair-loops", &O::check_pair_loops,
+           "Drop verified pairs whose relative rotation no loop of pairs "
+           "confirms");
+  set->Include("pair-loops", &O::pair_loops);
+  set->Add("reconnect-partners", &O::reconnect_partners,
+           "When the sequence breaks into parts, match each image with this "
+           "many best partners and build the parts again (0: off)")
+      .AtLeast(0);
+  set->Add("focal-guess-factor", &O::focal_guess_factor,
+           "Focal length guess without a camera, times the larger image "
+           "side (ratio)")
+      .Above(0.1)
+      .Below(10);
+}
+
 bool SequenceSfmOptions::Check(std::string* error) const {
+  if (!CheckDeclaredRanges(*this, error)) return false;
+  // What the declared ranges cannot say (odd sizes, the loss's name, ...).
   if (!features.Check(error) || !matching.Check(error) || !klt.Check(error) ||
       !verify.Check(error) || !sfm.Check(error) || !key_images.Check(error) ||
       !pcp.Check(error) || !blocks.Check(error) || !pairs.Check(error) ||
@@ -98,17 +135,8 @@ bool SequenceSfmOptions::Check(std::string* error) const {
     return false;
   if (track_consecutive && block_match_consecutive) {
     *error =
-        "consecutive images are matched by tracking or by blocks, not both";
-    return false;
-  }
-  if (reconnect_partners < 0) {
-    *error = StrCat("reconnect partners ", reconnect_partners,
-                    " must be >= 0 (0: off)");
-    return false;
-  }
-  if (!(focal_guess_factor > 0.1 && focal_guess_factor < 10)) {
-    *error = StrCat("focal guess factor ", focal_guess_factor,
-                    " must be in (0.1, 10)");
+        "klt = true, blocks = true: consecutive images are matched by "
+        "tracking or by blocks, not both";
     return false;
   }
   return true;

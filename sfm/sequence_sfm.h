@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "core/option_set.h"
 #include "sfm/block_matching.h"
 #include "sfm/feature_detection.h"
 #include "sfm/feature_matching.h"
@@ -57,6 +58,10 @@ struct SequenceSfmOptions {
   double focal_guess_factor = 1.2;
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// sfm` and usfm_bench.
+void DescribeOptions(OptionSet<SequenceSfmOptions>* set);
 
 struct SequenceSfmSummary {
   ImageQueueSfmSummary sfm;

@@ -269,20 +269,28 @@ std::string JsonFileTable(const fs::path& path, const std::string& id,
 
 }  // namespace
 
+void DescribeOptions(OptionSet<ReportOptions>* set) {
+  using O = ReportOptions;
+  set->Add("thumbnail-width", &O::thumbnail_width,
+           "Width of the view thumbnails, pixels")
+      .Range(16, 4096);
+  set->Add("max-views", &O::max_views,
+           "Most views shown per gallery (evenly spaced)")
+      .AtLeast(1);
+  set->Add("max-cloud-points", &O::max_cloud_points,
+           "Most cloud points sent to the viewer")
+      .AtLeast(0);
+  set->Add("max-mesh-mb", &O::max_mesh_mb, "Largest mesh.glb inlined, MB")
+      .Above(0);
+  set->Add("jpeg-quality", &O::jpeg_quality, "JPEG quality of the pictures")
+      .Range(1, 100);
+  set->Add("viewer-js", &O::viewer_js,
+           "The viewer bundle (default: share/ento3d/ento3d_viewer.js beside "
+           "bin/, or $ENTO3D_VIEWER_JS)");
+}
+
 bool ReportOptions::Check(std::string* error) const {
-  if (thumbnail_width < 16 || thumbnail_width > 4096) {
-    *error = StrCat("thumbnail_width = ", thumbnail_width, ": use 16..4096");
-    return false;
-  }
-  if (max_views < 1 || max_cloud_points < 0 || max_mesh_mb <= 0) {
-    *error = "max_views must be >= 1, max_cloud_points >= 0, max_mesh_mb > 0";
-    return false;
-  }
-  if (jpeg_quality < 1 || jpeg_quality > 100) {
-    *error = StrCat("jpeg_quality = ", jpeg_quality, ": use 1..100");
-    return false;
-  }
-  return true;
+  return CheckDeclaredRanges(*this, error);
 }
 
 std::string ReportSummary::Report() const {

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "core/option_set.h"
+
 namespace ento3d {
 
 // A camera to draw: its centre and viewing direction in world coordinates.
@@ -48,6 +50,10 @@ struct ReportOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Its fields, declared once (core/option_set.h): the flags of `ento3d
+// report` and its rig.yaml keys.
+void DescribeOptions(OptionSet<ReportOptions>* set);
 
 struct ReportSummary {
   std::filesystem::path path;  // report/index.html
