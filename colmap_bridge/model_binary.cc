@@ -8,6 +8,7 @@
 //   points3D.bin  uint64 point3D_id, float64 x y z, uint8 r g b,
 //                 float64 error, uint64 track_length, then
 //                 (uint32 image_id, uint32 point2D_idx)
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -158,11 +159,18 @@ void ReadImages(const fs::path& path, Reconstruction* reconstruction) {
     image.image_id = in.Read<uint32_t>("image_id");
     double q[4];
     for (double& v : q) v = in.Read<double>("qvec");
-    // Assigned directly: the Rigid3 constructor would renormalise.
-    image.cam_from_world.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     for (int k = 0; k < 3; ++k) {
       image.cam_from_world.translation[k] = in.Read<double>("tvec");
     }
+    const double norm =
+        std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    Require<FormatError>(std::isfinite(norm) && norm > 1e-6 &&
+                             image.cam_from_world.translation.allFinite(),
+                         in.Source(),
+                         ": qvec or tvec is not finite, or qvec is the zero "
+                         "quaternion");
+    // Assigned directly: the Rigid3 constructor would renormalise.
+    image.cam_from_world.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     image.camera_id = in.Read<uint32_t>("camera_id");
     image.name = in.ReadString("name");
     in.SetRecord(StrCat("image ", i + 1, " of ", count, " (id ", image.image_id,

@@ -1,5 +1,6 @@
 #include "colmap_bridge/model_io.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -269,6 +270,27 @@ TEST(ModelIoTest, RejectsImageNamesThatLeaveTheFolder) {
   images.replace(at, 3, "../");
   WriteBytes(dir / "bin" / "images.bin", images);
   EXPECT_NE(FormatErrorOf([&] { ReadModel(dir / "bin"); }).find("'..'"),
+            std::string::npos);
+}
+
+TEST(ModelIoTest, RejectsNonFiniteValuesAndTheZeroQuaternion) {
+  const fs::path dir = FreshTempDir("model_non_finite");
+  for (const std::string& pose :
+       {"nan 0 0 0 0 0 0", "1 0 0 0 0 inf 0", "0 0 0 0 0 0 0"}) {
+    WriteModel(dir, MakeModel(), ModelFormat::kText);
+    WriteBytes(dir / "images.txt", "1 " + pose + " 1 a.png\n\n");
+    WriteBytes(dir / "points3D.txt", "");
+    const std::string what = FormatErrorOf([&] { ReadModel(dir); });
+    EXPECT_NE(what.find("images.txt:1"), std::string::npos) << pose << what;
+  }
+  // Binary: a NaN in the first image's qvec (after its 4-byte id).
+  WriteModel(dir / "bin", MakeModel(), ModelFormat::kBinary);
+  std::string images = FileBytes(dir / "bin" / "images.bin");
+  const double nan = std::nan("");
+  images.replace(8 + 4, sizeof(double),
+                 std::string(reinterpret_cast<const char*>(&nan), 8));
+  WriteBytes(dir / "bin" / "images.bin", images);
+  EXPECT_NE(FormatErrorOf([&] { ReadModel(dir / "bin"); }).find("not finite"),
             std::string::npos);
 }
 

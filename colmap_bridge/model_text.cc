@@ -3,6 +3,7 @@
 // and points3D.txt; '#' starts a comment line. Doubles are written in their
 // shortest form that reads back to the same bits.
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -74,6 +75,9 @@ class LineFields {
     Require<FormatError>(
         r.ec == std::errc() && r.ptr == field.data() + field.size(), source_,
         ": ", what, " \"", field, "\" is not a number");
+    // from_chars reads "nan" and "inf"; no field of a model may hold them.
+    Require<FormatError>(std::isfinite(value), source_, ": ", what, " \"",
+                         field, "\" is not a finite number");
     return value;
   }
 
@@ -145,6 +149,9 @@ void ReadImages(const fs::path& path, Reconstruction* reconstruction) {
     image.image_id = fields.Integer<image_t>("IMAGE_ID");
     double q[4];
     for (double& v : q) v = fields.Double("QW QX QY QZ");
+    Require<FormatError>(
+        std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) > 1e-6,
+        fields.source(), ": QW QX QY QZ is the zero quaternion (no rotation)");
     image.cam_from_world.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     for (int k = 0; k < 3; ++k) {
       image.cam_from_world.translation[k] = fields.Double("TX TY TZ");

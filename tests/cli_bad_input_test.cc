@@ -99,6 +99,25 @@ TEST(CliBadInput, ShortPlyBody) {
 TEST(CliBadInput, UnknownSubcommandOrOption) {
   EXPECT_EQ(RunEnto3d({"frobnicate"}).exit_code, 2);
   EXPECT_EQ(RunEnto3d({"rig", "--no-such-flag"}).exit_code, 2);
+  // A mistyped subcommand is named, also when help is asked of it.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"calibrate"},
+        std::vector<std::string>{"calibrate", "--help"}}) {
+    const testing::CliResult typo = RunEnto3d(args);
+    EXPECT_EQ(typo.exit_code, 2);
+    EXPECT_NE(typo.err.find("unknown subcommand 'calibrate'"),
+              std::string::npos)
+        << typo.err;
+  }
+  // A flag whose value is missing is said so, not "could not convert".
+  const testing::CliResult missing =
+      RunEnto3d({"synth", "--perturb", "--seed", "3"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--perturb needs a value"), std::string::npos)
+      << missing.err;
+  // A negative number is a value, not a flag.
+  EXPECT_EQ(RunEnto3d({"synth", "--perturb", "-1"}).err.find("needs a value"),
+            std::string::npos);
 }
 
 TEST(CliBadInput, NeverOverwritesExistingOutput) {
