@@ -15,6 +15,7 @@
 #include "colmap_bridge/model_io.h"
 #include "colmap_bridge/reconstruction_ply.h"
 #include "core/error.h"
+#include "core/image_files.h"
 #include "core/image_io.h"
 #include "sfm/exif_focal.h"
 #include "sfm/feature_detection.h"
@@ -44,8 +45,7 @@ std::vector<fs::path> ListImages(const fs::path& folder) {
     if (!entry.is_regular_file()) continue;
     std::string ext = entry.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" ||
-        ext == ".tiff" || ext == ".bmp")
+    if (HasImageExtension(entry.path()) || ext == ".bmp")
       images.push_back(entry.path());
   }
   std::sort(images.begin(), images.end());

@@ -8,6 +8,7 @@
 #include "colmap_bridge/npz.h"
 #include "colmap_bridge/projection_matrix.h"
 #include "core/error.h"
+#include "core/image_files.h"
 
 namespace fs = std::filesystem;
 
@@ -30,10 +31,7 @@ std::vector<std::string> SortedImageFiles(const fs::path& dir) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (!entry.is_regular_file()) continue;
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" ||
-        ext == ".tiff") {
+    if (HasImageExtension(entry.path())) {
       names.push_back(entry.path().filename().string());
     }
   }

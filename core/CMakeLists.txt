@@ -6,6 +6,7 @@ add_library(ento3d_core
   atomic_file.cc
   camera.cc
   camera_models.cc
+  image_files.cc
   image_io.cc
   logging.cc
   mesh_topology.cc
@@ -29,7 +30,7 @@ target_link_libraries(ento3d_core
   PRIVATE yaml-cpp)
 
 foreach(name atomic_file camera_models progress reconstruction rig_config
-             rig_model rigid3 ply_io image_io point_cloud principal_axes subprocess
+             rig_model rigid3 ply_io image_files image_io point_cloud principal_axes subprocess
              mesh_topology option_set)
   ento3d_add_test(core ${name} SOURCES ${name}_test.cc LIBS ento3d_core)
 endforeach()

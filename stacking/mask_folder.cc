@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/image_files.h"
 #include "core/image_io.h"
 #include "core/progress.h"
 #include "stacking/focus_fusion.h"
@@ -16,16 +17,7 @@
 namespace fs = std::filesystem;
 
 namespace ento3d {
-namespace {
-
-bool IsImageFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" ||
-         ext == ".tiff";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 bool MaskFolderOptions::Check(std::string* error) const {
   return mask.Check(error);
@@ -100,7 +92,7 @@ MaskFolderSummary MaskFolder(const fs::path& folder,
                      "views' images there)");
   std::vector<fs::path> images;
   for (const auto& entry : fs::directory_iterator(images_dir)) {
-    if (entry.is_regular_file() && IsImageFile(entry.path())) {
+    if (entry.is_regular_file() && HasImageExtension(entry.path())) {
       images.push_back(entry.path());
     }
   }

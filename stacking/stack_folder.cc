@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image_files.h"
 #include "core/image_io.h"
 #include "core/logging.h"
 #include "core/progress.h"
@@ -46,20 +47,13 @@ void AddFile(std::map<std::string, std::map<int, fs::path>>* views,
 bool ParseSliceName(const std::string& name, std::string* view, int* slice) {
   const size_t dot = name.rfind('.');
   if (dot == std::string::npos) return false;
-  std::string extension = name.substr(dot + 1);
-  for (char& c : extension) c = static_cast<char>(std::tolower(c));
-  static const char* const kExtensions[] = {"png", "jpg", "jpeg", "tif",
-                                            "tiff"};
-  if (std::find(std::begin(kExtensions), std::end(kExtensions), extension) ==
-      std::end(kExtensions)) {
-    return false;
-  }
+  if (!HasImageExtension(name)) return false;
   size_t digits = dot;
   while (digits > 0 &&
          std::isdigit(static_cast<unsigned char>(name[digits - 1])))
     --digits;
   if (digits == dot || digits < 3 || name[digits - 2] != '_' ||
-      std::tolower(name[digits - 1]) != 's') {
+      std::tolower(static_cast<unsigned char>(name[digits - 1])) != 's') {
     return false;
   }
   *view = name.substr(0, digits - 2);
